@@ -1,0 +1,1 @@
+//! tetcloud-delaunay (under construction).

@@ -1,0 +1,18 @@
+//! Geometry shared by every tetcloud crate.
+//!
+//! * [`predicates`]: exact `orient3d` / `insphere` with typed signs and Simulation of Simplicity.
+//!   This module is the only caller of the `robust` crate.
+//! * [`mesh`]: [`TetMesh`], the one tetrahedral mesh type used from triangulation to rendering.
+//! * [`simplex`]: circumsphere, plane and barycentric helpers (the one owner of each).
+//!
+//! Orientation convention: a tetrahedron `(a, b, c, d)` is *positive* when
+//! `(b − a) × (c − a) · (d − a) > 0`, i.e. `d` lies on the side the right-hand normal of
+//! triangle `abc` points to. This is VTK's convention for `VTK_TETRA`.
+
+pub mod mesh;
+pub mod predicates;
+pub mod simplex;
+
+pub use glam::{DMat3, DVec3, Vec3};
+pub use mesh::{TetMesh, NO_NEIGHBOR};
+pub use predicates::{insphere, insphere_sos, orient3d, Orientation, SphereSide};

@@ -1,0 +1,257 @@
+//! Exact geometric predicates with typed signs and symbolic perturbation.
+//!
+//! Every predicate is staged, cheapest first:
+//!
+//! 1. a *semi-static float filter*: the determinant in plain `f64` plus an error bound computed
+//!    from the largest coordinate differences (Meyer & Pion's scheme, with Shewchuk's stage-A
+//!    constants times the permanent's bound, so the bound is rigorous for the evaluation order
+//!    used here);
+//! 2. `robust` (Shewchuk's adaptive predicates): stage A with the exact permanent, stage B on
+//!    the rounded differences (which is already exact, and returns exact zeros, when the
+//!    differences have no rounding error, as on lattices with integer or dyadic spacing),
+//!    stage C, and only then full expansion arithmetic.
+//!
+//! This module is the only caller of `robust`. `robust` uses the opposite orientation sign to
+//! ours (see the crate docs), which is undone here and nowhere else.
+//!
+//! [`insphere_sos`] adds Simulation of Simplicity (Edelsbrunner & Mücke 1990): the lifted
+//! coordinate `|p|²` of every point is raised by `ε^(N − rank)`, so the point of highest rank
+//! carries the most significant perturbation. The lifted 5×5 determinant is linear in that
+//! column, so its perturbed sign is the sign of the first non-zero cofactor, taken in
+//! descending rank: an `orient3d` of the other four points. Ranks are the points' input
+//! indices, so degenerate inputs get a result that does not depend on insertion order.
+
+use glam::DVec3;
+use robust::Coord3D;
+
+/// The sign of `orient3d(a, b, c, d)`: on which side of the oriented plane `abc` `d` lies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Orientation {
+    /// `d` is below `abc` (negative signed volume).
+    Negative,
+    /// The four points are coplanar.
+    Zero,
+    /// `d` is on the side of the right-hand normal of `abc` (positive signed volume).
+    Positive,
+}
+
+/// Where a query point lies with respect to a sphere.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SphereSide {
+    /// Strictly inside.
+    Inside,
+    /// Exactly on the sphere (never returned by [`insphere_sos`]).
+    On,
+    /// Strictly outside.
+    Outside,
+}
+
+/// Shewchuk's `O3DERRBOUND_A` (7 + 56ε)ε times 6, the bound of the permanent by
+/// `mx·my·mz`, rounded up.
+const ORIENT3D_STATIC_BOUND: f64 = 9.4e-15;
+/// Shewchuk's `ISPERRBOUND_A` (16 + 224ε)ε times 24, the bound of the permanent by
+/// `(mx² + my² + mz²)·mx·my·mz`, rounded up.
+const INSPHERE_STATIC_BOUND: f64 = 8.6e-14;
+/// Below this the error bound itself could be computed in subnormal range; above
+/// [`FILTER_MAX`] it could overflow. Either way the filter abstains.
+const FILTER_MIN: f64 = 1e-280;
+const FILTER_MAX: f64 = 1e280;
+
+#[inline]
+fn coord(p: DVec3) -> Coord3D<f64> {
+    Coord3D {
+        x: p.x,
+        y: p.y,
+        z: p.z,
+    }
+}
+
+#[inline]
+fn sign_of(det: f64) -> Orientation {
+    if det > 0.0 {
+        Orientation::Positive
+    } else if det < 0.0 {
+        Orientation::Negative
+    } else {
+        Orientation::Zero
+    }
+}
+
+/// `robust`'s orient3d determinant `det(a − d, b − d, c − d)`, filtered. Its sign is the
+/// *opposite* of our orientation.
+#[inline]
+fn orient3d_raw(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
+    let ad = a - d;
+    let bd = b - d;
+    let cd = c - d;
+    // Shewchuk's evaluation order, for which his error constant holds.
+    let det = ad.z * (bd.x * cd.y - cd.x * bd.y)
+        + bd.z * (cd.x * ad.y - ad.x * cd.y)
+        + cd.z * (ad.x * bd.y - bd.x * ad.y);
+    let m = ad.abs().max(bd.abs()).max(cd.abs());
+    let scale = m.x * m.y * m.z;
+    if scale > FILTER_MIN && scale < FILTER_MAX {
+        let eps = ORIENT3D_STATIC_BOUND * scale;
+        if det > eps || det < -eps {
+            return det;
+        }
+    }
+    robust::orient3d(coord(a), coord(b), coord(c), coord(d))
+}
+
+/// `robust`'s insphere determinant, filtered: positive when `e` is inside the sphere of a
+/// tetrahedron that is positive in *robust's* convention (negative in ours).
+#[inline]
+fn insphere_raw(a: DVec3, b: DVec3, c: DVec3, d: DVec3, e: DVec3) -> f64 {
+    let ae = a - e;
+    let be = b - e;
+    let ce = c - e;
+    let de = d - e;
+    let ab = ae.x * be.y - be.x * ae.y;
+    let bc = be.x * ce.y - ce.x * be.y;
+    let cd = ce.x * de.y - de.x * ce.y;
+    let da = de.x * ae.y - ae.x * de.y;
+    let ac = ae.x * ce.y - ce.x * ae.y;
+    let bd = be.x * de.y - de.x * be.y;
+    let abc = ae.z * bc - be.z * ac + ce.z * ab;
+    let bcd = be.z * cd - ce.z * bd + de.z * bc;
+    let cda = ce.z * da + de.z * ac + ae.z * cd;
+    let dab = de.z * ab + ae.z * bd + be.z * da;
+    let alift = ae.length_squared();
+    let blift = be.length_squared();
+    let clift = ce.length_squared();
+    let dlift = de.length_squared();
+    let det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+    let m = ae.abs().max(be.abs()).max(ce.abs()).max(de.abs());
+    let scale = m.x * m.y * m.z * m.length_squared();
+    if scale > FILTER_MIN && scale < FILTER_MAX {
+        let eps = INSPHERE_STATIC_BOUND * scale;
+        if det > eps || det < -eps {
+            return det;
+        }
+    }
+    robust::insphere(coord(a), coord(b), coord(c), coord(d), coord(e))
+}
+
+/// Exact orientation of `d` relative to the oriented plane through `a`, `b`, `c`.
+///
+/// ```
+/// use tetcloud_geom::{orient3d, DVec3, Orientation};
+/// let (a, b, c) = (DVec3::ZERO, DVec3::X, DVec3::Y);
+/// assert_eq!(orient3d(a, b, c, DVec3::Z), Orientation::Positive);
+/// assert_eq!(orient3d(a, b, c, -DVec3::Z), Orientation::Negative);
+/// assert_eq!(orient3d(a, b, c, DVec3::new(0.3, 0.3, 0.0)), Orientation::Zero);
+/// ```
+#[must_use]
+#[inline]
+pub fn orient3d(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> Orientation {
+    // robust is positive when d is *below* abc: swap.
+    sign_of(-orient3d_raw(a, b, c, d))
+}
+
+/// Exact position of `e` relative to the circumsphere of the positively oriented tetrahedron
+/// `(a, b, c, d)` (see [`orient3d`]). For a negatively oriented tetrahedron the answer is
+/// mirrored; for a flat one it is meaningless.
+///
+/// ```
+/// use tetcloud_geom::{insphere, DVec3, SphereSide};
+/// let t = [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
+/// assert_eq!(insphere(t[0], t[1], t[2], t[3], DVec3::splat(0.25)), SphereSide::Inside);
+/// assert_eq!(insphere(t[0], t[1], t[2], t[3], DVec3::new(1.0, 1.0, 1.0)), SphereSide::On);
+/// assert_eq!(insphere(t[0], t[1], t[2], t[3], DVec3::splat(2.0)), SphereSide::Outside);
+/// ```
+#[must_use]
+#[inline]
+pub fn insphere(a: DVec3, b: DVec3, c: DVec3, d: DVec3, e: DVec3) -> SphereSide {
+    // robust: positive = inside for *its* positive orientation, which is our negative one.
+    let det = insphere_raw(a, b, c, d, e);
+    if det < 0.0 {
+        SphereSide::Inside
+    } else if det > 0.0 {
+        SphereSide::Outside
+    } else {
+        SphereSide::On
+    }
+}
+
+/// [`insphere`] under Simulation of Simplicity: never [`SphereSide::On`].
+///
+/// `p[0..4]` is a positively oriented, non-flat tetrahedron and `p[4]` the query point;
+/// `rank` gives each point's perturbation priority (distinct; higher is more significant).
+/// When the five points are exactly cospherical, the point of highest rank is treated as
+/// slightly *outside* the sphere of the other four (its lifted coordinate is raised).
+///
+/// ```
+/// use tetcloud_geom::{insphere_sos, DVec3, SphereSide};
+/// // Five corners of a cube are cospherical.
+/// let p = [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z, DVec3::new(1.0, 1.0, 1.0)];
+/// assert_eq!(insphere_sos(p, [0, 1, 2, 3, 4]), SphereSide::Outside);
+/// // The answer is decided by ranks, never `On`.
+/// assert_ne!(insphere_sos(p, [4, 1, 2, 3, 0]), SphereSide::On);
+/// ```
+#[must_use]
+pub fn insphere_sos(p: [DVec3; 5], rank: [u32; 5]) -> SphereSide {
+    let det = insphere_raw(p[0], p[1], p[2], p[3], p[4]);
+    let det = if det != 0.0 {
+        det
+    } else {
+        perturbed_insphere_sign(&p, rank)
+    };
+    // Same sign convention as `insphere`: the raw determinant is negative inside.
+    if det < 0.0 {
+        SphereSide::Inside
+    } else {
+        SphereSide::Outside
+    }
+}
+
+/// Sign (±1) of the lifted determinant `det[x y z (|p|²+ε_i) 1]` when its unperturbed value
+/// is zero: the cofactor of the lifted column for the most significant point whose
+/// cofactor does not vanish.
+#[cold]
+fn perturbed_insphere_sign(p: &[DVec3; 5], rank: [u32; 5]) -> f64 {
+    let mut rows = [0usize, 1, 2, 3, 4];
+    rows.sort_unstable_by(|&i, &j| rank[j].cmp(&rank[i]));
+    for &i in &rows {
+        let mut others = [DVec3::ZERO; 4];
+        let mut k = 0;
+        for (j, &q) in p.iter().enumerate() {
+            if j != i {
+                others[k] = q;
+                k += 1;
+            }
+        }
+        // The minor without row i and the lifted column is robust's orient3d of the other
+        // four rows in order; the cofactor sign is (−1)^(i + 3).
+        let minor = orient3d_raw(others[0], others[1], others[2], others[3]);
+        if minor != 0.0 {
+            return if i % 2 == 1 { minor } else { -minor };
+        }
+    }
+    // Unreachable for a non-flat tetrahedron p[0..4]: its own minor (i = 4) is non-zero.
+    // A flat input gets a deterministic answer rather than a panic.
+    1.0
+}
+
+/// Exact orientation of the 2D triangle `(a, b, c)`: positive when counter-clockwise.
+#[must_use]
+#[inline]
+pub fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Orientation {
+    let c2 = |p: [f64; 2]| robust::Coord { x: p[0], y: p[1] };
+    sign_of(robust::orient2d(c2(a), c2(b), c2(c)))
+}
+
+/// Whether three points lie on one line, decided exactly (all three coordinate-plane
+/// projections are degenerate).
+#[must_use]
+pub fn collinear(a: DVec3, b: DVec3, c: DVec3) -> bool {
+    let xy = |p: DVec3| [p.x, p.y];
+    let yz = |p: DVec3| [p.y, p.z];
+    let zx = |p: DVec3| [p.z, p.x];
+    orient2d(xy(a), xy(b), xy(c)) == Orientation::Zero
+        && orient2d(yz(a), yz(b), yz(c)) == Orientation::Zero
+        && orient2d(zx(a), zx(b), zx(c)) == Orientation::Zero
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,91 @@
+//! Floating-point helpers on simplices: signed volume, circumsphere, planes, barycentrics.
+//! Exact decisions belong to [`crate::predicates`]; these give magnitudes.
+
+use glam::DVec3;
+
+/// Signed volume `(b − a) × (c − a) · (d − a) / 6`.
+#[must_use]
+#[inline]
+pub fn signed_volume(p: [DVec3; 4]) -> f64 {
+    (p[1] - p[0]).cross(p[2] - p[0]).dot(p[3] - p[0]) / 6.0
+}
+
+/// A sphere given by centre and squared radius.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sphere {
+    /// Centre.
+    pub center: DVec3,
+    /// Squared radius.
+    pub radius_squared: f64,
+}
+
+/// Circumsphere of a tetrahedron, computed relative to its first vertex for accuracy.
+/// Returns `None` for a flat tetrahedron.
+///
+/// ```
+/// use tetcloud_geom::{simplex::circumsphere, DVec3};
+/// let s = circumsphere([DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z]).unwrap();
+/// assert!((s.center - DVec3::splat(0.5)).length() < 1e-15);
+/// assert!((s.radius_squared - 0.75).abs() < 1e-15);
+/// ```
+#[must_use]
+pub fn circumsphere(p: [DVec3; 4]) -> Option<Sphere> {
+    let a = p[1] - p[0];
+    let b = p[2] - p[0];
+    let c = p[3] - p[0];
+    let det = 2.0 * a.dot(b.cross(c));
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let offset = (a.length_squared() * b.cross(c)
+        + b.length_squared() * c.cross(a)
+        + c.length_squared() * a.cross(b))
+        / det;
+    Some(Sphere {
+        center: p[0] + offset,
+        radius_squared: offset.length_squared(),
+    })
+}
+
+/// Barycentric coordinates of `q` in tetrahedron `p` (they sum to 1). `None` if flat.
+#[must_use]
+pub fn barycentric(p: [DVec3; 4], q: DVec3) -> Option<[f64; 4]> {
+    let v = 6.0 * signed_volume(p);
+    if v == 0.0 || !v.is_finite() {
+        return None;
+    }
+    let sub = |i: usize| {
+        let mut r = p;
+        r[i] = q;
+        6.0 * signed_volume(r) / v
+    };
+    let (l1, l2, l3) = (sub(1), sub(2), sub(3));
+    Some([1.0 - l1 - l2 - l3, l1, l2, l3])
+}
+
+/// Plane `n·x = offset` through three points, with `n = (b − a) × (c − a)` (not normalized).
+#[must_use]
+#[inline]
+pub fn plane_through(a: DVec3, b: DVec3, c: DVec3) -> (DVec3, f64) {
+    let n = (b - a).cross(c - a);
+    (n, n.dot(a))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn barycentric_reproduces_point() {
+        let p = [
+            DVec3::ZERO,
+            DVec3::new(2.0, 0.1, 0.0),
+            DVec3::new(0.3, 1.5, 0.2),
+            DVec3::new(0.1, 0.4, 3.0),
+        ];
+        let q = DVec3::new(0.4, 0.5, 0.6);
+        let l = barycentric(p, q).unwrap();
+        let r = p[0] * l[0] + p[1] * l[1] + p[2] * l[2] + p[3] * l[3];
+        assert!((r - q).length() < 1e-14);
+    }
+}

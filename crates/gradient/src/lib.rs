@@ -1,0 +1,1 @@
+//! tetcloud-gradient (under construction).

@@ -1,0 +1,1 @@
+//! tetcloud-io (under construction).

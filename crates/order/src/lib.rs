@@ -1,0 +1,1 @@
+//! tetcloud-order (under construction).

@@ -1,0 +1,1 @@
+//! tetcloud-render (under construction).
