@@ -1,9 +1,46 @@
-//! The `tetcloud` command line.
+//! The `tetcloud` command line: argument parsing and error reporting only. Every subcommand
+//! lives in its own module and calls into the library crates.
 
 use std::process::ExitCode;
 
-/// Runs the command line and maps errors to an exit code.
+use clap::{Parser, Subcommand};
+
+mod mesh_cmd;
+mod render_cmd;
+
+/// Renders scattered 3D scalar data as a glowing density cloud with contour surfaces.
+#[derive(Parser, Debug)]
+#[command(name = "tetcloud", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Tetrahedralize a point cloud (3D Delaunay) and write the mesh (.vtu or .vtk).
+    Mesh(mesh_cmd::MeshArgs),
+    /// Render a point cloud or mesh to PNG and/or EXR.
+    Render(render_cmd::RenderArgs),
+}
+
+/// Runs the command line and maps errors to an exit code: 0 on success, 1 on any error
+/// (printed with its full chain of context), 2 for usage errors (clap's convention).
 #[must_use]
 pub fn main() -> ExitCode {
-    ExitCode::SUCCESS
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Mesh(args) => mesh_cmd::run(&args),
+        Command::Render(args) => render_cmd::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err}");
+            for cause in err.chain().skip(1) {
+                eprintln!("  caused by: {cause}");
+            }
+            ExitCode::FAILURE
+        }
+    }
 }
