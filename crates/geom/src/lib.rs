@@ -14,5 +14,7 @@ pub mod predicates;
 pub mod simplex;
 
 pub use glam::{DMat3, DVec3, Vec3};
-pub use mesh::{TetMesh, NO_NEIGHBOR};
-pub use predicates::{insphere, insphere_sos, orient3d, Orientation, SphereSide};
+pub use mesh::{TetMesh, FACE_VERTICES, NO_NEIGHBOR};
+pub use predicates::{
+    collinear, insphere, insphere_sos, orient3d, resolve_cospherical, Orientation, SphereSide,
+};

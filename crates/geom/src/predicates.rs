@@ -205,6 +205,18 @@ pub fn insphere_sos(p: [DVec3; 5], rank: [u32; 5]) -> SphereSide {
     }
 }
 
+/// The perturbed answer of [`insphere_sos`] for five points already known to be exactly
+/// cospherical ([`insphere`] returned [`SphereSide::On`]): skips re-evaluating the
+/// determinant, which on such input takes `robust`'s slowest path.
+#[must_use]
+pub fn resolve_cospherical(p: [DVec3; 5], rank: [u32; 5]) -> SphereSide {
+    if perturbed_insphere_sign(&p, rank) < 0.0 {
+        SphereSide::Inside
+    } else {
+        SphereSide::Outside
+    }
+}
+
 /// Sign (±1) of the lifted determinant `det[x y z (|p|²+ε_i) 1]` when its unperturbed value
 /// is zero: the cofactor of the lifted column for the most significant point whose
 /// cofactor does not vanish.

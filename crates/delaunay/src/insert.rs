@@ -1,0 +1,361 @@
+//! Bowyer–Watson insertion (Bowyer 1981, Watson 1981) on exact predicates:
+//!
+//! 1. **locate**: a visibility walk from the last created tetrahedron (randomized face order,
+//!    so it cannot cycle) to a tetrahedron that contains the point or an infinite one whose
+//!    finite face sees it;
+//! 2. **conflict zone**: breadth-first over neighbours with exact `insphere` under Simulation
+//!    of Simplicity, an explicit stack, and bit sets to mark visited cells;
+//! 3. **cavity fill**: one new tetrahedron per cavity boundary face, reusing the freed slots,
+//!    outer adjacency patched from the recorded back faces, inner adjacency by matching the
+//!    new faces' edges in a small open-addressing table.
+//!
+//! An infinite tetrahedron `(a, b, c, ∞)` conflicts with `p` when `p` is strictly beyond its
+//! finite face; when `p` lies exactly in that face's plane it conflicts exactly when the
+//! finite tetrahedron across the face does. That finite test reduces to `p` against the
+//! face's circumcircle (perturbed consistently), so the rule is the limit of the sphere
+//! through `a, b, c` and a point moving off to infinity, and no flat tetrahedron is made.
+
+use tetcloud_geom::DVec3;
+use tetcloud_geom::{insphere, orient3d, resolve_cospherical, Orientation, SphereSide};
+
+use crate::sort::SplitMix64;
+use crate::tds::{BitSet, Tds, INFINITE};
+
+/// A cavity boundary face: face `face` of cavity cell `cell`, seen from the outer cell
+/// `outer` through its face `outer_face`.
+#[derive(Clone, Copy)]
+struct BoundaryFace {
+    cell: u32,
+    face: u8,
+    outer: u32,
+    outer_face: u8,
+}
+
+/// Where the walk ended.
+pub(crate) enum Located {
+    /// A cell in conflict with the point.
+    Conflict(u32),
+    /// The point coincides with this vertex.
+    Duplicate(u32),
+}
+
+const EMPTY_KEY: u64 = u64::MAX;
+
+/// Incremental Delaunay construction over points in insertion order.
+pub(crate) struct Builder<'a> {
+    pts: &'a [DVec3],
+    /// Symbolic-perturbation priority of each vertex (its index in the input).
+    rank: &'a [u32],
+    pub(crate) tds: Tds,
+    in_cavity: BitSet,
+    outside: BitSet,
+    stack: Vec<u32>,
+    cavity: Vec<u32>,
+    tested_outside: Vec<u32>,
+    boundary: Vec<BoundaryFace>,
+    new_cells: Vec<u32>,
+    new_verts: Vec<[u32; 4]>,
+    free: Vec<u32>,
+    edge_table: Vec<(u64, u32)>,
+    edge_used: Vec<u32>,
+    rng: SplitMix64,
+    hint: u32,
+}
+
+impl<'a> Builder<'a> {
+    /// Starts from the non-flat tetrahedron of vertices 0..4 and its four infinite
+    /// neighbours. The caller guarantees that vertices 0..4 are not coplanar.
+    pub(crate) fn new(pts: &'a [DVec3], rank: &'a [u32], expected_cells: usize) -> Self {
+        let mut first = [0u32, 1, 2, 3];
+        if orient3d(pts[0], pts[1], pts[2], pts[3]) == Orientation::Negative {
+            first.swap(0, 1);
+        }
+        let mut tds = Tds {
+            verts: Vec::with_capacity(expected_cells),
+            nbrs: Vec::with_capacity(expected_cells),
+        };
+        tds.verts.push(first);
+        for i in 0..4 {
+            // Replacing vertex i by a point beyond face i flips the orientation; swapping
+            // two other slots flips it back.
+            let mut v = first;
+            v[i] = INFINITE;
+            v.swap((i + 1) & 3, (i + 2) & 3);
+            tds.verts.push(v);
+        }
+        tds.nbrs = vec![[INFINITE; 4]; 5];
+        link_by_faces(&mut tds);
+        Builder {
+            pts,
+            rank,
+            tds,
+            in_cavity: BitSet::default(),
+            outside: BitSet::default(),
+            stack: Vec::new(),
+            cavity: Vec::new(),
+            tested_outside: Vec::new(),
+            boundary: Vec::new(),
+            new_cells: Vec::new(),
+            new_verts: Vec::new(),
+            free: Vec::new(),
+            edge_table: vec![(EMPTY_KEY, 0); 256],
+            edge_used: Vec::new(),
+            rng: SplitMix64(0x5eed),
+            hint: 0,
+        }
+    }
+
+    /// Inserts vertex `v`. Returns the vertex it coincides with, if any (then nothing
+    /// changes).
+    pub(crate) fn insert(&mut self, v: u32) -> Option<u32> {
+        let p = self.pts[v as usize];
+        match self.locate(p) {
+            Located::Duplicate(w) => Some(w),
+            Located::Conflict(t) => {
+                self.find_cavity(t, v);
+                self.fill_cavity(v);
+                None
+            }
+        }
+    }
+
+    #[inline]
+    fn point(&self, v: u32) -> DVec3 {
+        self.pts[v as usize]
+    }
+
+    fn locate(&mut self, p: DVec3) -> Located {
+        let mut t = self.hint;
+        if let Some(k) = self.tds.infinite_slot(t) {
+            t = self.tds.nbrs[t as usize][k];
+        }
+        let mut prev = INFINITE;
+        loop {
+            let tv = self.tds.verts[t as usize];
+            if tv.contains(&INFINITE) {
+                // Entered through its finite face, which p is strictly beyond.
+                return Located::Conflict(t);
+            }
+            let q = tv.map(|v| self.point(v));
+            let start = (self.rng.next_u64() >> 62) as usize;
+            let mut next = INFINITE;
+            for j in 0..4 {
+                let i = (start + j) & 3;
+                let n = self.tds.nbrs[t as usize][i];
+                if n == prev {
+                    continue;
+                }
+                let mut r = q;
+                r[i] = p;
+                if orient3d(r[0], r[1], r[2], r[3]) == Orientation::Negative {
+                    next = n;
+                    break;
+                }
+            }
+            if next == INFINITE {
+                if let Some(k) = q.iter().position(|&c| c == p) {
+                    return Located::Duplicate(tv[k]);
+                }
+                return Located::Conflict(t);
+            }
+            prev = t;
+            t = next;
+        }
+    }
+
+    /// Whether `p` (vertex `v`) is in conflict with cell `t`.
+    #[inline]
+    fn in_conflict(&self, t: u32, p: DVec3, v: u32) -> bool {
+        let tv = self.tds.verts[t as usize];
+        match tv.iter().position(|&w| w == INFINITE) {
+            None => self.finite_conflict(t, p, v),
+            Some(k) => {
+                let mut q = [p; 4];
+                for s in 0..4 {
+                    if s != k {
+                        q[s] = self.point(tv[s]);
+                    }
+                }
+                match orient3d(q[0], q[1], q[2], q[3]) {
+                    Orientation::Positive => true,
+                    Orientation::Negative => false,
+                    Orientation::Zero => self.finite_conflict(self.tds.nbrs[t as usize][k], p, v),
+                }
+            }
+        }
+    }
+
+    #[inline]
+    fn finite_conflict(&self, t: u32, p: DVec3, v: u32) -> bool {
+        let tv = self.tds.verts[t as usize];
+        let q = tv.map(|w| self.point(w));
+        match insphere(q[0], q[1], q[2], q[3], p) {
+            SphereSide::Inside => true,
+            SphereSide::Outside => false,
+            SphereSide::On => {
+                let r = |w: u32| self.rank[w as usize];
+                let rank = [r(tv[0]), r(tv[1]), r(tv[2]), r(tv[3]), r(v)];
+                resolve_cospherical([q[0], q[1], q[2], q[3], p], rank) == SphereSide::Inside
+            }
+        }
+    }
+
+    fn find_cavity(&mut self, t0: u32, v: u32) {
+        let p = self.point(v);
+        self.cavity.clear();
+        self.boundary.clear();
+        self.stack.clear();
+        self.in_cavity.insert(t0);
+        self.cavity.push(t0);
+        self.stack.push(t0);
+        while let Some(c) = self.stack.pop() {
+            for i in 0..4 {
+                let n = self.tds.nbrs[c as usize][i];
+                if self.in_cavity.contains(n) {
+                    continue;
+                }
+                if !self.outside.contains(n) {
+                    if self.in_conflict(n, p, v) {
+                        self.in_cavity.insert(n);
+                        self.cavity.push(n);
+                        self.stack.push(n);
+                        continue;
+                    }
+                    self.outside.insert(n);
+                    self.tested_outside.push(n);
+                }
+                let outer_face = self.tds.back_face(n, c) as u8;
+                self.boundary.push(BoundaryFace {
+                    cell: c,
+                    face: i as u8,
+                    outer: n,
+                    outer_face,
+                });
+            }
+        }
+        for &n in &self.tested_outside {
+            self.outside.remove(n);
+        }
+        self.tested_outside.clear();
+    }
+
+    fn fill_cavity(&mut self, v: u32) {
+        // New cells' vertices first: the cavity slots they reuse still hold old cells.
+        self.new_verts.clear();
+        for b in &self.boundary {
+            let mut tv = self.tds.verts[b.cell as usize];
+            tv[b.face as usize] = v;
+            self.new_verts.push(tv);
+        }
+        for &c in &self.cavity {
+            self.in_cavity.remove(c);
+            self.free.push(c);
+        }
+        self.new_cells.clear();
+        for _ in 0..self.boundary.len() {
+            let id = match self.free.pop() {
+                Some(id) => id,
+                None => {
+                    self.tds.verts.push([INFINITE; 4]);
+                    self.tds.nbrs.push([INFINITE; 4]);
+                    (self.tds.verts.len() - 1) as u32
+                }
+            };
+            self.new_cells.push(id);
+        }
+        // A cavity always has more boundary faces than cells, so `free` is empty again; any
+        // leftover slot stays marked dead (all-infinite) and is dropped by compaction.
+        for &dead in &self.free {
+            self.tds.verts[dead as usize] = [INFINITE; 4];
+        }
+        self.prepare_edge_table(self.boundary.len() * 3);
+        for k in 0..self.boundary.len() {
+            let b = self.boundary[k];
+            let id = self.new_cells[k];
+            let tv = self.new_verts[k];
+            self.tds.verts[id as usize] = tv;
+            self.tds.nbrs[id as usize][b.face as usize] = b.outer;
+            self.tds.nbrs[b.outer as usize][b.outer_face as usize] = id;
+            let i = b.face as usize;
+            for s in 0..4 {
+                if s == i {
+                    continue;
+                }
+                // Face s of the new cell holds v and the edge of the two remaining slots.
+                let (x, y) = other_two(i, s);
+                let (a, bb) = (tv[x], tv[y]);
+                let key = (u64::from(a.min(bb)) << 32) | u64::from(a.max(bb));
+                if let Some(code) = self.edge_match(key, (id << 2) | s as u32) {
+                    let (t2, s2) = (code >> 2, (code & 3) as usize);
+                    self.tds.nbrs[id as usize][s] = t2;
+                    self.tds.nbrs[t2 as usize][s2] = id;
+                }
+            }
+        }
+        for &slot in &self.edge_used {
+            self.edge_table[slot as usize].0 = EMPTY_KEY;
+        }
+        self.edge_used.clear();
+        self.free.clear();
+        self.hint = self.new_cells[0];
+    }
+
+    fn prepare_edge_table(&mut self, entries: usize) {
+        let want = (entries * 2).next_power_of_two().max(256);
+        if self.edge_table.len() < want {
+            self.edge_table = vec![(EMPTY_KEY, 0); want];
+        }
+    }
+
+    /// Returns the code stored under `key`, or stores `code` there and returns `None`.
+    /// Each edge key occurs exactly twice per cavity, so nothing is ever removed.
+    #[inline]
+    fn edge_match(&mut self, key: u64, code: u32) -> Option<u32> {
+        let mask = self.edge_table.len() - 1;
+        let mut slot = (key.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 40) as usize & mask;
+        loop {
+            let (k, c) = self.edge_table[slot];
+            if k == key {
+                return Some(c);
+            }
+            if k == EMPTY_KEY {
+                self.edge_table[slot] = (key, code);
+                self.edge_used.push(slot as u32);
+                return None;
+            }
+            slot = (slot + 1) & mask;
+        }
+    }
+}
+
+/// The two slots of `0..4` other than `i` and `s` (distinct).
+#[inline]
+fn other_two(i: usize, s: usize) -> (usize, usize) {
+    let mut rest = (0..4).filter(|&k| k != i && k != s);
+    let x = rest.next().unwrap_or(0);
+    let y = rest.next().unwrap_or(0);
+    (x, y)
+}
+
+/// Links the faces of a handful of cells by comparing vertex sets (start-up only).
+fn link_by_faces(tds: &mut Tds) {
+    let n = tds.verts.len();
+    let face = |v: [u32; 4], i: usize| {
+        let mut f: Vec<u32> = (0..4).filter(|&k| k != i).map(|k| v[k]).collect();
+        f.sort_unstable();
+        f
+    };
+    for a in 0..n {
+        for i in 0..4 {
+            let fa = face(tds.verts[a], i);
+            for b in 0..n {
+                if b == a {
+                    continue;
+                }
+                if (0..4).any(|j| face(tds.verts[b], j) == fa) {
+                    tds.nbrs[a][i] = b as u32;
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,162 @@
+//! Spatial sort: Biased Randomized Insertion Order (Amenta, Choi & Rote 2003) with each round
+//! sorted along a 3D Hilbert curve.
+//!
+//! Insertion in Hilbert order keeps consecutive points close, so the point-location walk from
+//! the previous insertion is a few steps long and the working set stays in cache. The random
+//! rounds (each an eighth of the next) keep the expected cavity sizes of a random insertion
+//! order, which a pure curve order can lose on structured data such as lattices.
+
+use tetcloud_geom::DVec3;
+
+/// Bits per axis of the Hilbert key (3 × 21 = 63 bits).
+const HILBERT_BITS: u32 = 21;
+/// Each BRIO round holds this fraction of the points of the next one.
+const ROUND_RATIO: f64 = 0.125;
+/// Rounds below this size are not split further.
+const MIN_ROUND: usize = 1000;
+
+/// Hilbert index of a point with integer coordinates below `2^HILBERT_BITS`.
+///
+/// Skilling's transpose algorithm ("Programming the Hilbert curve", AIP Conf. Proc. 707,
+/// 2004): Gray-code the axes in place, then interleave the bits.
+#[must_use]
+pub fn hilbert_key(mut x: [u32; 3]) -> u64 {
+    let m = 1u32 << (HILBERT_BITS - 1);
+    let mut q = m;
+    while q > 1 {
+        let p = q - 1;
+        for i in 0..3 {
+            if x[i] & q != 0 {
+                x[0] ^= p;
+            } else {
+                let t = (x[0] ^ x[i]) & p;
+                x[0] ^= t;
+                x[i] ^= t;
+            }
+        }
+        q >>= 1;
+    }
+    x[1] ^= x[0];
+    x[2] ^= x[1];
+    let mut t = 0;
+    let mut q = m;
+    while q > 1 {
+        if x[2] & q != 0 {
+            t ^= q - 1;
+        }
+        q >>= 1;
+    }
+    (spread_bits(x[0] ^ t) << 2) | (spread_bits(x[1] ^ t) << 1) | spread_bits(x[2] ^ t)
+}
+
+/// Spreads the low 21 bits of `v` so that bit `k` lands on bit `3k`.
+#[inline]
+fn spread_bits(v: u32) -> u64 {
+    let mut x = u64::from(v) & 0x1f_ffff;
+    x = (x | x << 32) & 0x001f_0000_0000_ffff;
+    x = (x | x << 16) & 0x001f_0000_ff00_00ff;
+    x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+    x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+    x = (x | x << 2) & 0x1249_2492_4924_9249;
+    x
+}
+
+/// A small, fast, seeded generator (SplitMix64): the spatial sort must be reproducible.
+pub(crate) struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    #[inline]
+    pub(crate) fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `0..n` (n > 0), by multiply-shift.
+    #[inline]
+    pub(crate) fn below(&mut self, n: usize) -> usize {
+        ((u128::from(self.next_u64()) * n as u128) >> 64) as usize
+    }
+}
+
+/// The insertion order of `points`: a permutation of `0..points.len()`, BRIO rounds each in
+/// Hilbert order. Deterministic for a given `seed`. Points must be finite.
+#[must_use]
+pub fn brio_order(points: &[DVec3], seed: u64) -> Vec<u32> {
+    let n = points.len();
+    let mut order: Vec<u32> = (0..n as u32).collect();
+    if n == 0 {
+        return order;
+    }
+    let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), &p| {
+        (lo.min(p), hi.max(p))
+    });
+    let extent = (hi - lo).max_element();
+    let scale = if extent > 0.0 {
+        (f64::from(1u32 << HILBERT_BITS) - 1.0) / extent
+    } else {
+        0.0
+    };
+    let quantize = |p: DVec3| {
+        let q = (p - lo) * scale;
+        [q.x as u32, q.y as u32, q.z as u32]
+    };
+    let mut rng = SplitMix64(seed);
+    for i in (1..n).rev() {
+        order.swap(i, rng.below(i + 1));
+    }
+    let mut keyed: Vec<(u64, u32)> = order
+        .iter()
+        .map(|&i| (hilbert_key(quantize(points[i as usize])), i))
+        .collect();
+    // Round boundaries: [0, b_k), [b_k, b_{k-1}), ..., [b_1, n).
+    let mut end = n;
+    while end > 0 {
+        let start = if end > MIN_ROUND {
+            (end as f64 * ROUND_RATIO) as usize
+        } else {
+            0
+        };
+        keyed[start..end].sort_unstable_by_key(|&(k, _)| k);
+        end = start;
+    }
+    keyed.into_iter().map(|(_, i)| i).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn consecutive_hilbert_cells_are_face_adjacent() {
+        // On the coarse 2^3 grid embedded at the top bits, consecutive keys differ by one
+        // step along one axis: the defining property of a Hilbert curve.
+        let shift = HILBERT_BITS - 3;
+        let mut cells: Vec<(u64, [i64; 3])> = Vec::new();
+        for x in 0..8u32 {
+            for y in 0..8u32 {
+                for z in 0..8u32 {
+                    let k = hilbert_key([x << shift, y << shift, z << shift]);
+                    cells.push((k, [x.into(), y.into(), z.into()]));
+                }
+            }
+        }
+        cells.sort_unstable();
+        for w in cells.windows(2) {
+            let d: i64 = (0..3).map(|i| (w[0].1[i] - w[1].1[i]).abs()).sum();
+            assert_eq!(d, 1, "{:?} -> {:?}", w[0], w[1]);
+        }
+    }
+
+    #[test]
+    fn brio_order_is_a_permutation() {
+        let pts: Vec<DVec3> = (0..5000)
+            .map(|i| DVec3::new(f64::from(i % 17), f64::from(i % 13), f64::from(i % 7)))
+            .collect();
+        let mut o = brio_order(&pts, 7);
+        o.sort_unstable();
+        assert!(o.iter().enumerate().all(|(i, &v)| v as usize == i));
+    }
+}
