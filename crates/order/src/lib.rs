@@ -1,1 +1,136 @@
-//! tetcloud-order (under construction).
+//! Visibility ordering of tetrahedral and convex-cell meshes (Max, Hanrahan & Crawfis 1990,
+//! §7).
+//!
+//! Compositing semi-transparent cells needs them front to back (or back to front). Two methods:
+//!
+//! * [`PowerSort`], for Delaunay tetrahedralizations: sort tets by the power distance
+//!   `g(V, A) = ‖V − C_A‖² − r_A²` of the eye `V` to their circumspheres (Edelsbrunner's
+//!   acyclicity lemma, §7), or by `d·C_A` for an orthographic direction `d`. Keys are floats,
+//!   so the sorted order is then *checked face by face with exact predicates and repaired*
+//!   (see [`power`]): the result is exact whatever the rounding, ties or slivers did.
+//! * [`Mpvo`], for any mesh of convex cells ([`CellMesh`]: tets from a file, hexahedra of a
+//!   grid): build the "in front of" graph across shared faces with exact plane tests and sort it
+//!   topologically with Knuth's queue (see [`mpvo`]); cycles are reported as [`Cycle`]s and
+//!   non-convex boundaries are detected ([`boundary`]).
+//!
+//! # The contract
+//!
+//! For every interior face between cells `A` and `B`: if the eye is strictly on `A`'s side of
+//! the face's plane, by exact `orient3d` (for orthographic views, by the exact sign of the
+//! direction against the face normal, [`exact`]), then `A` precedes `B` front to back. Faces
+//! whose plane contains the eye impose nothing. [`check_order`] and [`check_cell_order`] verify
+//! exactly this, with the same predicates; every test uses them.
+//!
+//! # Design
+//!
+//! * [`View`] is a perspective eye or an orthographic direction and owns the one exact side
+//!   test ([`View::side_of`]); [`SortDirection`] picks front-to-back or back-to-front.
+//! * All geometry comes from `tetcloud-geom` (`orient3d`, `circumsphere`, `collinear`). The one
+//!   new predicate, [`exact::orient3d_direction`], lives in its own module until it moves to
+//!   geom.
+//! * Keys are sorted as `(bits, index)` pairs by an 11-bit LSD radix sort on two halves in
+//!   parallel plus a parallel merge ([`SortAlgorithm::Radix`]), or by `rayon`'s comparison sort
+//!   ([`SortAlgorithm::ParallelComparison`]). Both give the same order.
+//! * Everything view-independent (circumspheres, adjacency checks, the boundary check) is done
+//!   once in [`PowerSort::new`] / [`Mpvo::new`].
+//!
+//! # Limitations
+//!
+//! * MPVO needs planar faces; a warped face (curvilinear grids) is tested against its first
+//!   non-degenerate fan triangle and counted in [`MpvoOrder::warped_faces`] when its triangles
+//!   disagree about the eye.
+//! * Non-convex boundaries, cavities and disconnected meshes are *detected*
+//!   ([`BoundaryReport`]) and refused by default ([`BoundaryPolicy`]); ordering them correctly
+//!   (MPVONC/XMPVO) is not implemented.
+//! * [`PowerSort`] accepts any tet mesh; on a non-Delaunay one its keys may need much repair,
+//!   and a cyclic configuration is reported rather than ordered.
+
+pub mod boundary;
+mod cells;
+mod check;
+mod cycle;
+pub mod exact;
+pub mod mpvo;
+pub mod power;
+mod radix;
+mod view;
+
+use tetcloud_geom::DVec3;
+
+pub use boundary::{boundary_report, BoundaryReport};
+pub use cells::{CellMesh, CellMeshBuilder, CellMeshError, NO_CELL};
+pub use check::{check_order, OrderCheckError};
+pub use cycle::Cycle;
+pub use mpvo::{check_cell_order, BoundaryPolicy, Mpvo, MpvoOrder};
+pub use power::{OrderStats, PowerSort, VisibilityOrder};
+pub use radix::SortAlgorithm;
+pub use view::{SortDirection, View};
+
+/// Why a visibility order could not be produced.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum OrderError {
+    /// A perspective eye with a NaN or infinite coordinate.
+    #[error("the eye position {eye} is not finite")]
+    NonFiniteEye {
+        /// The eye given.
+        eye: DVec3,
+    },
+    /// An orthographic direction that is zero or not finite.
+    #[error("the view direction {direction} is zero or not finite")]
+    BadDirection {
+        /// The direction given.
+        direction: DVec3,
+    },
+    /// A mesh vertex with a NaN or infinite coordinate.
+    #[error("mesh vertex {vertex} is not finite")]
+    NonFinitePoint {
+        /// The vertex.
+        vertex: u32,
+    },
+    /// A tetrahedron names a vertex that does not exist.
+    #[error("tetrahedron {tet} names vertex {vertex}, but the mesh has {num_vertices} vertices")]
+    BadVertex {
+        /// The tetrahedron.
+        tet: u32,
+        /// The vertex id.
+        vertex: u32,
+        /// Number of vertices.
+        num_vertices: usize,
+    },
+    /// The neighbour table does not have one row per tetrahedron.
+    #[error("the mesh has {tets} tetrahedra but {neighbors} neighbour rows")]
+    AdjacencyLength {
+        /// Number of tetrahedra.
+        tets: usize,
+        /// Number of neighbour rows.
+        neighbors: usize,
+    },
+    /// A neighbour id out of range, pointing to itself, or not pointing back.
+    #[error("tetrahedron {tet}, face {face}: neighbour {neighbor} is out of range or does not name it back")]
+    BadAdjacency {
+        /// The tetrahedron.
+        tet: u32,
+        /// Its face.
+        face: u8,
+        /// The neighbour named there.
+        neighbor: u32,
+    },
+    /// More cells than 32-bit ids can name.
+    #[error("{cells} cells are too many for 32-bit ids")]
+    TooManyCells {
+        /// Number of cells.
+        cells: usize,
+    },
+    /// A tetrahedron with zero volume (or a circumsphere that overflows): it has no power key.
+    #[error("tetrahedron {tet} is flat, so it has no circumsphere")]
+    FlatTet {
+        /// The tetrahedron.
+        tet: u32,
+    },
+    /// The face constraints for this view contain a cycle: no visibility order exists.
+    #[error("no visibility order exists for this view: {0}")]
+    Cycle(Cycle),
+    /// MPVO was asked to order a mesh whose boundary is not convex.
+    #[error("the mesh boundary is not convex ({0}), so adjacency alone cannot order it")]
+    NonConvexBoundary(BoundaryReport),
+}

@@ -1,0 +1,242 @@
+//! MPVO, the meshed polyhedra visibility order of paper §7, for any mesh of convex cells.
+//!
+//! 1. For every interior face, the exact side of the eye against the face's plane
+//!    ([`View::side_of`] on its fan triangles) gives an edge "front cell → back cell", or
+//!    none when the plane contains the eye (or is parallel to an orthographic direction).
+//!    Faces are independent, so this pass runs in parallel.
+//! 2. Knuth's topological sort: count each cell's incoming edges, queue the cells with none,
+//!    and output the queue in order, decrementing the counts behind each output cell. The
+//!    output vector *is* the FIFO queue. `O(cells + faces)`.
+//! 3. If the queue runs dry early, the cells left all have a remaining predecessor, so walking
+//!    predecessors must revisit a cell: that closed walk is reported as a [`Cycle`].
+//!
+//! MPVO is only a visibility order when the boundary is convex: see [`crate::boundary`].
+//! [`Mpvo::new`] checks this once; with [`BoundaryPolicy::RequireConvex`] (the default) a
+//! non-convex mesh is refused instead of being ordered silently wrong.
+
+use rayon::prelude::*;
+use tetcloud_geom::Orientation;
+
+use crate::boundary::{boundary_report, BoundaryReport};
+use crate::cells::NO_CELL;
+use crate::cycle::find_cycle;
+use crate::{CellMesh, Cycle, OrderError, SortDirection, View};
+
+/// What to do with a mesh whose boundary is not convex.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum BoundaryPolicy {
+    /// Refuse to order it ([`OrderError::NonConvexBoundary`]).
+    #[default]
+    RequireConvex,
+    /// Order adjacent cells anyway. The result respects every shared face but may be wrong
+    /// where the mesh hides itself across a gap.
+    AllowNonConvex,
+}
+
+/// Direction of the edge across one face.
+const NONE: u8 = 0;
+const OWNER_FIRST: u8 = 1;
+const NEIGHBOR_FIRST: u8 = 2;
+
+/// A cell mesh prepared for MPVO (boundary checked once).
+#[derive(Clone, Debug)]
+pub struct Mpvo<'m> {
+    mesh: &'m CellMesh,
+    boundary: BoundaryReport,
+    policy: BoundaryPolicy,
+}
+
+/// An MPVO result.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MpvoOrder {
+    /// Cells in the requested direction.
+    pub cells: Vec<u32>,
+    /// Interior faces whose fan triangles put the eye on different sides (warped faces seen
+    /// nearly edge-on); their order follows the first non-degenerate triangle.
+    pub warped_faces: usize,
+}
+
+impl<'m> Mpvo<'m> {
+    /// Prepares `mesh`, checking its boundary ([`boundary_report`]).
+    #[must_use]
+    pub fn new(mesh: &'m CellMesh) -> Self {
+        Mpvo {
+            mesh,
+            boundary: boundary_report(mesh),
+            policy: BoundaryPolicy::default(),
+        }
+    }
+
+    /// Sets the policy for non-convex boundaries.
+    #[must_use]
+    pub fn with_policy(mut self, policy: BoundaryPolicy) -> Self {
+        self.policy = policy;
+        self
+    }
+
+    /// The boundary check's findings.
+    #[must_use]
+    pub fn boundary(&self) -> &BoundaryReport {
+        &self.boundary
+    }
+
+    /// A visibility order for `view`: every interior face's front cell precedes its back cell
+    /// (front to back). Errors with the cycle if there is none, or on a non-convex boundary
+    /// under [`BoundaryPolicy::RequireConvex`].
+    ///
+    /// ```
+    /// use tetcloud_geom::DVec3;
+    /// use tetcloud_order::{CellMesh, Mpvo, SortDirection, View};
+    /// let pts: Vec<DVec3> = (0..27)
+    ///     .map(|n| DVec3::new((n % 3) as f64, ((n / 3) % 3) as f64, (n / 9) as f64))
+    ///     .collect();
+    /// let grid = CellMesh::hex_grid([3, 3, 3], pts).unwrap();
+    /// let view = View::perspective(DVec3::new(-1.0, 0.5, 0.5)).unwrap();
+    /// let order = Mpvo::new(&grid).order(&view, SortDirection::FrontToBack).unwrap();
+    /// // Cell (0, 0, 0) is nearest the eye, cell (1, 1, 1) farthest.
+    /// assert_eq!(order.cells.first(), Some(&0));
+    /// assert_eq!(order.cells.last(), Some(&7));
+    /// ```
+    pub fn order(&self, view: &View, direction: SortDirection) -> Result<MpvoOrder, OrderError> {
+        view.validate()?;
+        if self.policy == BoundaryPolicy::RequireConvex && !self.boundary.is_convex() {
+            return Err(OrderError::NonConvexBoundary(self.boundary.clone()));
+        }
+        let mesh = self.mesh;
+        let nf = mesh.num_faces();
+        let nc = mesh.num_cells();
+        let mut dirs = vec![NONE; nf];
+        let warped: usize = dirs
+            .par_chunks_mut(4096)
+            .enumerate()
+            .map(|(ci, out)| {
+                let mut warped = 0;
+                for (k, d) in out.iter_mut().enumerate() {
+                    let f = ci * 4096 + k;
+                    if mesh.face_cells(f)[1] == NO_CELL {
+                        continue;
+                    }
+                    let (side, w) = mesh.face_side(f, view);
+                    warped += usize::from(w);
+                    *d = match side {
+                        Orientation::Negative => OWNER_FIRST,
+                        Orientation::Positive => NEIGHBOR_FIRST,
+                        Orientation::Zero => NONE,
+                    };
+                }
+                warped
+            })
+            .sum();
+        // The cell that comes second across face f, if any.
+        let back_of = |f: usize| -> Option<u32> {
+            let [o, n] = mesh.face_cells(f);
+            match dirs[f] {
+                OWNER_FIRST => Some(n),
+                NEIGHBOR_FIRST => Some(o),
+                _ => None,
+            }
+        };
+        let mut indegree: Vec<u32> = (0..nc)
+            .into_par_iter()
+            .map(|c| {
+                mesh.cell_faces(c)
+                    .iter()
+                    .filter(|&&f| back_of(f as usize) == Some(c as u32))
+                    .count() as u32
+            })
+            .collect();
+        let mut queue: Vec<u32> = Vec::with_capacity(nc);
+        queue.extend((0..nc as u32).filter(|&c| indegree[c as usize] == 0));
+        let mut head = 0;
+        while head < queue.len() {
+            let c = queue[head];
+            head += 1;
+            for &f in mesh.cell_faces(c as usize) {
+                if let Some(b) = back_of(f as usize) {
+                    if b != c {
+                        let d = &mut indegree[b as usize];
+                        *d -= 1;
+                        if *d == 0 {
+                            queue.push(b);
+                        }
+                    }
+                }
+            }
+        }
+        if queue.len() < nc {
+            let remaining: Vec<usize> = (0..nc).filter(|&c| indegree[c] > 0).collect();
+            let cycle = find_cycle(&remaining, |c, push| {
+                for &f in mesh.cell_faces(c) {
+                    if back_of(f as usize) == Some(c as u32) {
+                        let [o, n] = mesh.face_cells(f as usize);
+                        let front = if o as usize == c { n } else { o };
+                        if indegree[front as usize] > 0 {
+                            push(front as usize);
+                        }
+                    }
+                }
+            });
+            let cells = cycle.into_iter().map(|c| c as u32).collect();
+            return Err(OrderError::Cycle(Cycle::new(
+                cells,
+                |c| mesh.cell_centroid(c as usize),
+                nc - queue.len(),
+            )));
+        }
+        if direction == SortDirection::BackToFront {
+            queue.reverse();
+        }
+        Ok(MpvoOrder {
+            cells: queue,
+            warped_faces: warped,
+        })
+    }
+}
+
+/// Checks with exact predicates that `cells` lists every cell of `mesh` once and respects
+/// every interior face (the fan-triangle side of [`MpvoOrder`]), in `direction`.
+pub fn check_cell_order(
+    mesh: &CellMesh,
+    view: &View,
+    cells: &[u32],
+    direction: SortDirection,
+) -> Result<(), crate::OrderCheckError> {
+    let n = mesh.num_cells();
+    let not_perm = crate::OrderCheckError::NotAPermutation {
+        listed: cells.len(),
+        cells: n,
+    };
+    if cells.len() != n {
+        return Err(not_perm);
+    }
+    let mut position = vec![u32::MAX; n];
+    for (i, &c) in cells.iter().enumerate() {
+        let i = match direction {
+            SortDirection::FrontToBack => i,
+            SortDirection::BackToFront => n - 1 - i,
+        };
+        match position.get_mut(c as usize) {
+            Some(p) if *p == u32::MAX => *p = i as u32,
+            _ => return Err(not_perm),
+        }
+    }
+    (0..mesh.num_faces()).into_par_iter().try_for_each(|f| {
+        let [o, nb] = mesh.face_cells(f);
+        if nb == NO_CELL {
+            return Ok(());
+        }
+        let (front, back) = match mesh.face_side(f, view).0 {
+            Orientation::Negative => (o, nb),
+            Orientation::Positive => (nb, o),
+            Orientation::Zero => return Ok(()),
+        };
+        if position[front as usize] > position[back as usize] {
+            return Err(crate::OrderCheckError::Violated {
+                front,
+                back,
+                face: f as u32,
+            });
+        }
+        Ok(())
+    })
+}

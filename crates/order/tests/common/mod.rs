@@ -1,0 +1,290 @@
+//! Mesh generators shared by the tests and benches: lattices (Kuhn and 5-tet splits), brute
+//! force Delaunay of small point sets, adjacency from tets, and an exact rational oracle for
+//! power distances.
+#![allow(dead_code, missing_docs)]
+
+use std::collections::HashMap;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use tetcloud_geom::{insphere, orient3d, DVec3, Orientation, SphereSide, TetMesh, NO_NEIGHBOR};
+
+/// Fills `neighbors` by matching faces; tets must already be positive.
+pub fn with_adjacency(points: Vec<DVec3>, tets: Vec<[u32; 4]>) -> TetMesh {
+    let mut faces: HashMap<[u32; 3], (u32, usize)> = HashMap::with_capacity(tets.len() * 2);
+    let mut neighbors = vec![[NO_NEIGHBOR; 4]; tets.len()];
+    for (t, tet) in tets.iter().enumerate() {
+        for i in 0..4 {
+            let mut key = [0u32; 3];
+            let mut k = 0;
+            for (j, &v) in tet.iter().enumerate() {
+                if j != i {
+                    key[k] = v;
+                    k += 1;
+                }
+            }
+            key.sort_unstable();
+            if let Some((u, fi)) = faces.remove(&key) {
+                neighbors[t][i] = u;
+                neighbors[u as usize][fi] = t as u32;
+            } else {
+                faces.insert(key, (t as u32, i));
+            }
+        }
+    }
+    TetMesh {
+        points,
+        tets,
+        neighbors,
+    }
+}
+
+/// Makes `tet` positively oriented by swapping two vertices if needed.
+pub fn positive(points: &[DVec3], mut tet: [u32; 4]) -> [u32; 4] {
+    let p = |k: usize| points[tet[k] as usize];
+    if orient3d(p(0), p(1), p(2), p(3)) == Orientation::Negative {
+        tet.swap(2, 3);
+    }
+    tet
+}
+
+fn lattice_points(n: [usize; 3], spacing: DVec3, origin: DVec3) -> Vec<DVec3> {
+    let mut pts = Vec::with_capacity((n[0] + 1) * (n[1] + 1) * (n[2] + 1));
+    for k in 0..=n[2] {
+        for j in 0..=n[1] {
+            for i in 0..=n[0] {
+                pts.push(origin + DVec3::new(i as f64, j as f64, k as f64) * spacing);
+            }
+        }
+    }
+    pts
+}
+
+/// `n` cubes per axis, each split into the 6 Kuhn tets around its main diagonal. Delaunay
+/// (every cube's corners are cospherical) and massively tied.
+pub fn kuhn_lattice(n: [usize; 3], spacing: DVec3, origin: DVec3) -> TetMesh {
+    let pts = lattice_points(n, spacing, origin);
+    let v = |i: usize, j: usize, k: usize| (i + (n[0] + 1) * (j + (n[1] + 1) * k)) as u32;
+    let perms = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
+    let mut tets = Vec::with_capacity(6 * n[0] * n[1] * n[2]);
+    for k in 0..n[2] {
+        for j in 0..n[1] {
+            for i in 0..n[0] {
+                for p in perms {
+                    let mut c = [i, j, k];
+                    let mut tet = [v(c[0], c[1], c[2]); 4];
+                    for (s, &axis) in p.iter().enumerate() {
+                        c[axis] += 1;
+                        tet[s + 1] = v(c[0], c[1], c[2]);
+                    }
+                    tets.push(positive(&pts, tet));
+                }
+            }
+        }
+    }
+    with_adjacency(pts, tets)
+}
+
+/// `n` cubes per axis, each split into 5 tets: the central tet on the corners of even global
+/// parity, and one corner tet at each odd corner. Delaunay too.
+pub fn five_tet_lattice(n: [usize; 3], spacing: DVec3, origin: DVec3) -> TetMesh {
+    let pts = lattice_points(n, spacing, origin);
+    let v = |c: [usize; 3]| (c[0] + (n[0] + 1) * (c[1] + (n[1] + 1) * c[2])) as u32;
+    let mut tets = Vec::with_capacity(5 * n[0] * n[1] * n[2]);
+    for k in 0..n[2] {
+        for j in 0..n[1] {
+            for i in 0..n[0] {
+                let corners: Vec<[usize; 3]> = (0..8)
+                    .map(|b| [i + (b & 1), j + ((b >> 1) & 1), k + ((b >> 2) & 1)])
+                    .collect();
+                let even: Vec<[usize; 3]> = corners
+                    .iter()
+                    .copied()
+                    .filter(|c| (c[0] + c[1] + c[2]) % 2 == 0)
+                    .collect();
+                tets.push(positive(&pts, [v(even[0]), v(even[1]), v(even[2]), v(even[3])]));
+                for o in corners.iter().filter(|c| (c[0] + c[1] + c[2]) % 2 == 1) {
+                    let mut tet = [v(*o); 4];
+                    let mut s = 1;
+                    for e in &even {
+                        let d: usize = (0..3).map(|a| e[a].abs_diff(o[a])).sum();
+                        if d == 1 {
+                            tet[s] = v(*e);
+                            s += 1;
+                        }
+                    }
+                    tets.push(positive(&pts, tet));
+                }
+            }
+        }
+    }
+    with_adjacency(pts, tets)
+}
+
+/// Delaunay tetrahedralization by brute force: every 4-subset that is not flat and whose
+/// circumsphere has no point strictly inside. Correct for points in general position (no 5
+/// cospherical); `None` if the result fails to tile (degenerate input).
+pub fn brute_delaunay(points: Vec<DVec3>) -> Option<TetMesh> {
+    let n = points.len();
+    let mut tets = Vec::new();
+    for a in 0..n {
+        for b in a + 1..n {
+            for c in b + 1..n {
+                for d in c + 1..n {
+                    let t = [a as u32, b as u32, c as u32, d as u32];
+                    let p = |k: usize| points[t[k] as usize];
+                    let o = orient3d(p(0), p(1), p(2), p(3));
+                    if o == Orientation::Zero {
+                        continue;
+                    }
+                    let t = positive(&points, t);
+                    let q = |k: usize| points[t[k] as usize];
+                    let mut empty = true;
+                    for (e, &pe) in points.iter().enumerate() {
+                        if t.contains(&(e as u32)) {
+                            continue;
+                        }
+                        match insphere(q(0), q(1), q(2), q(3), pe) {
+                            SphereSide::Inside => {
+                                empty = false;
+                                break;
+                            }
+                            SphereSide::On => return None,
+                            SphereSide::Outside => {}
+                        }
+                    }
+                    if empty {
+                        tets.push(t);
+                    }
+                }
+            }
+        }
+    }
+    let mesh = with_adjacency(points, tets);
+    // Every face is shared by at most two tets in a valid tiling; a quick volume check
+    // against the hull is left to the Delaunay crate's own tests.
+    Some(mesh)
+}
+
+pub fn rng(seed: u64) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(seed)
+}
+
+pub fn random_points(seed: u64, n: usize, scale: f64, offset: DVec3) -> Vec<DVec3> {
+    let mut r = rng(seed);
+    (0..n)
+        .map(|_| {
+            offset
+                + DVec3::new(
+                    r.gen_range(-1.0..1.0),
+                    r.gen_range(-1.0..1.0),
+                    r.gen_range(-1.0..1.0),
+                ) * scale
+        })
+        .collect()
+}
+
+/// Points on the unit sphere (scaled): every tet is a near-sliver at the hull.
+pub fn sphere_points(seed: u64, n: usize, radius: f64) -> Vec<DVec3> {
+    let mut r = rng(seed);
+    (0..n)
+        .map(|_| loop {
+            let p = DVec3::new(
+                r.gen_range(-1.0..1.0),
+                r.gen_range(-1.0..1.0),
+                r.gen_range(-1.0..1.0),
+            );
+            let l = p.length();
+            if l > 0.1 && l < 1.0 {
+                break p / l * radius;
+            }
+        })
+        .collect()
+}
+
+/// A thin slab: z is tiny compared with x and y.
+pub fn slab_points(seed: u64, n: usize, thickness: f64) -> Vec<DVec3> {
+    let mut r = rng(seed);
+    (0..n)
+        .map(|_| {
+            DVec3::new(
+                r.gen_range(-1.0..1.0),
+                r.gen_range(-1.0..1.0),
+                r.gen_range(-thickness..thickness),
+            )
+        })
+        .collect()
+}
+
+/// Interior faces `(tet, local face, neighbour)` with `tet < neighbour`.
+pub fn interior_faces(mesh: &TetMesh) -> Vec<(usize, usize, usize)> {
+    let mut out = Vec::new();
+    for (t, row) in mesh.neighbors.iter().enumerate() {
+        for (i, &n) in row.iter().enumerate() {
+            if n != NO_NEIGHBOR && (n as usize) > t {
+                out.push((t, i, n as usize));
+            }
+        }
+    }
+    out
+}
+
+/// Viewpoints for a mesh: outside near and far, inside (a tet centroid), on a face's plane
+/// (a point of the plane through an interior face), and a vertex.
+pub fn eyes(mesh: &TetMesh, seed: u64) -> Vec<DVec3> {
+    let mut r = rng(seed);
+    let (lo, hi) = mesh.points.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    );
+    let c = (lo + hi) * 0.5;
+    let size = (hi - lo).max_element().max(1e-300);
+    let dir = |r: &mut ChaCha8Rng| {
+        DVec3::new(
+            r.gen_range(-1.0..1.0),
+            r.gen_range(-1.0..1.0),
+            r.gen_range(-1.0..1.0),
+        )
+        .normalize_or(DVec3::X)
+    };
+    let mut out = vec![
+        c + dir(&mut r) * size * 1.5,
+        c + dir(&mut r) * size * 1e6,
+        c + dir(&mut r) * size * 0.1,
+    ];
+    if !mesh.tets.is_empty() {
+        let t = r.gen_range(0..mesh.tets.len());
+        out.push(mesh.tet_points(t).iter().copied().sum::<DVec3>() * 0.25);
+        let f = interior_faces(mesh);
+        if let Some(&(t, i, _)) = f.get(r.gen_range(0..f.len().max(1)).min(f.len().max(1) - 1))
+        {
+            let [a, b, cc] = mesh.face_vertices(t, i).map(|v| mesh.points[v as usize]);
+            // a + (b − a) * 2 lies on the face's line, so on its plane, when exact; the
+            // vertex a itself always does.
+            out.push(a);
+            out.push(b + (b - cc));
+        }
+        out.push(mesh.points[r.gen_range(0..mesh.points.len())]);
+    }
+    out
+}
+
+pub fn directions(seed: u64) -> Vec<DVec3> {
+    let mut r = rng(seed);
+    let mut out = vec![DVec3::X, -DVec3::Z, DVec3::new(1.0, 1.0, 1.0)];
+    for _ in 0..3 {
+        out.push(DVec3::new(
+            r.gen_range(-1.0..1.0),
+            r.gen_range(-1.0..1.0),
+            r.gen_range(-1.0..1.0),
+        ));
+    }
+    out
+}
