@@ -19,7 +19,7 @@ use tetcloud_geom::DVec3;
 use tetcloud_geom::{insphere, orient3d, resolve_cospherical, Orientation, SphereSide};
 
 use crate::sort::SplitMix64;
-use crate::tds::{BitSet, Tds, INFINITE};
+use crate::tds::{BitSet, Cell, Tds, INFINITE};
 
 /// A cavity boundary face: face `face` of cavity cell `cell`, seen from the outer cell
 /// `outer` through its face `outer_face`.
@@ -71,19 +71,23 @@ impl<'a> Builder<'a> {
             first.swap(0, 1);
         }
         let mut tds = Tds {
-            verts: Vec::with_capacity(expected_cells),
-            nbrs: Vec::with_capacity(expected_cells),
+            cells: Vec::with_capacity(expected_cells),
         };
-        tds.verts.push(first);
+        tds.cells.push(Cell {
+            v: first,
+            n: [INFINITE; 4],
+        });
         for i in 0..4 {
             // Replacing vertex i by a point beyond face i flips the orientation; swapping
             // two other slots flips it back.
             let mut v = first;
             v[i] = INFINITE;
             v.swap((i + 1) & 3, (i + 2) & 3);
-            tds.verts.push(v);
+            tds.cells.push(Cell {
+                v,
+                n: [INFINITE; 4],
+            });
         }
-        tds.nbrs = vec![[INFINITE; 4]; 5];
         link_by_faces(&mut tds);
         Builder {
             pts,
@@ -127,11 +131,11 @@ impl<'a> Builder<'a> {
     fn locate(&mut self, p: DVec3) -> Located {
         let mut t = self.hint;
         if let Some(k) = self.tds.infinite_slot(t) {
-            t = self.tds.nbrs[t as usize][k];
+            t = self.tds.cells[t as usize].n[k];
         }
         let mut prev = INFINITE;
         loop {
-            let tv = self.tds.verts[t as usize];
+            let tv = self.tds.cells[t as usize].v;
             if tv.contains(&INFINITE) {
                 // Entered through its finite face, which p is strictly beyond.
                 return Located::Conflict(t);
@@ -141,7 +145,7 @@ impl<'a> Builder<'a> {
             let mut next = INFINITE;
             for j in 0..4 {
                 let i = (start + j) & 3;
-                let n = self.tds.nbrs[t as usize][i];
+                let n = self.tds.cells[t as usize].n[i];
                 if n == prev {
                     continue;
                 }
@@ -166,7 +170,7 @@ impl<'a> Builder<'a> {
     /// Whether `p` (vertex `v`) is in conflict with cell `t`.
     #[inline]
     fn in_conflict(&self, t: u32, p: DVec3, v: u32) -> bool {
-        let tv = self.tds.verts[t as usize];
+        let tv = self.tds.cells[t as usize].v;
         match tv.iter().position(|&w| w == INFINITE) {
             None => self.finite_conflict(t, p, v),
             Some(k) => {
@@ -179,7 +183,9 @@ impl<'a> Builder<'a> {
                 match orient3d(q[0], q[1], q[2], q[3]) {
                     Orientation::Positive => true,
                     Orientation::Negative => false,
-                    Orientation::Zero => self.finite_conflict(self.tds.nbrs[t as usize][k], p, v),
+                    Orientation::Zero => {
+                        self.finite_conflict(self.tds.cells[t as usize].n[k], p, v)
+                    }
                 }
             }
         }
@@ -187,7 +193,7 @@ impl<'a> Builder<'a> {
 
     #[inline]
     fn finite_conflict(&self, t: u32, p: DVec3, v: u32) -> bool {
-        let tv = self.tds.verts[t as usize];
+        let tv = self.tds.cells[t as usize].v;
         let q = tv.map(|w| self.point(w));
         match insphere(q[0], q[1], q[2], q[3], p) {
             SphereSide::Inside => true,
@@ -210,7 +216,7 @@ impl<'a> Builder<'a> {
         self.stack.push(t0);
         while let Some(c) = self.stack.pop() {
             for i in 0..4 {
-                let n = self.tds.nbrs[c as usize][i];
+                let n = self.tds.cells[c as usize].n[i];
                 if self.in_cavity.contains(n) {
                     continue;
                 }
@@ -243,7 +249,7 @@ impl<'a> Builder<'a> {
         // New cells' vertices first: the cavity slots they reuse still hold old cells.
         self.new_verts.clear();
         for b in &self.boundary {
-            let mut tv = self.tds.verts[b.cell as usize];
+            let mut tv = self.tds.cells[b.cell as usize].v;
             tv[b.face as usize] = v;
             self.new_verts.push(tv);
         }
@@ -256,9 +262,8 @@ impl<'a> Builder<'a> {
             let id = match self.free.pop() {
                 Some(id) => id,
                 None => {
-                    self.tds.verts.push([INFINITE; 4]);
-                    self.tds.nbrs.push([INFINITE; 4]);
-                    (self.tds.verts.len() - 1) as u32
+                    self.tds.cells.push(Cell::DEAD);
+                    (self.tds.cells.len() - 1) as u32
                 }
             };
             self.new_cells.push(id);
@@ -266,16 +271,16 @@ impl<'a> Builder<'a> {
         // A cavity always has more boundary faces than cells, so `free` is empty again; any
         // leftover slot stays marked dead (all-infinite) and is dropped by compaction.
         for &dead in &self.free {
-            self.tds.verts[dead as usize] = [INFINITE; 4];
+            self.tds.cells[dead as usize].v = [INFINITE; 4];
         }
         self.prepare_edge_table(self.boundary.len() * 3);
         for k in 0..self.boundary.len() {
             let b = self.boundary[k];
             let id = self.new_cells[k];
             let tv = self.new_verts[k];
-            self.tds.verts[id as usize] = tv;
-            self.tds.nbrs[id as usize][b.face as usize] = b.outer;
-            self.tds.nbrs[b.outer as usize][b.outer_face as usize] = id;
+            self.tds.cells[id as usize].v = tv;
+            self.tds.cells[id as usize].n[b.face as usize] = b.outer;
+            self.tds.cells[b.outer as usize].n[b.outer_face as usize] = id;
             let i = b.face as usize;
             for s in 0..4 {
                 if s == i {
@@ -287,8 +292,8 @@ impl<'a> Builder<'a> {
                 let key = (u64::from(a.min(bb)) << 32) | u64::from(a.max(bb));
                 if let Some(code) = self.edge_match(key, (id << 2) | s as u32) {
                     let (t2, s2) = (code >> 2, (code & 3) as usize);
-                    self.tds.nbrs[id as usize][s] = t2;
-                    self.tds.nbrs[t2 as usize][s2] = id;
+                    self.tds.cells[id as usize].n[s] = t2;
+                    self.tds.cells[t2 as usize].n[s2] = id;
                 }
             }
         }
@@ -339,7 +344,7 @@ fn other_two(i: usize, s: usize) -> (usize, usize) {
 
 /// Links the faces of a handful of cells by comparing vertex sets (start-up only).
 fn link_by_faces(tds: &mut Tds) {
-    let n = tds.verts.len();
+    let n = tds.cells.len();
     let face = |v: [u32; 4], i: usize| {
         let mut f: Vec<u32> = (0..4).filter(|&k| k != i).map(|k| v[k]).collect();
         f.sort_unstable();
@@ -347,13 +352,13 @@ fn link_by_faces(tds: &mut Tds) {
     };
     for a in 0..n {
         for i in 0..4 {
-            let fa = face(tds.verts[a], i);
+            let fa = face(tds.cells[a].v, i);
             for b in 0..n {
                 if b == a {
                     continue;
                 }
-                if (0..4).any(|j| face(tds.verts[b], j) == fa) {
-                    tds.nbrs[a][i] = b as u32;
+                if (0..4).any(|j| face(tds.cells[b].v, j) == fa) {
+                    tds.cells[a].n[i] = b as u32;
                 }
             }
         }

@@ -142,8 +142,9 @@ pub fn triangulate_with_progress(
     let sort_time = t0.elapsed();
 
     let t1 = Instant::now();
-    // About 6.7 tetrahedra per point for uniform data, plus the hull's infinite cells.
-    let mut builder = insert::Builder::new(&sorted, &order, n * 27 / 4 + 64);
+    // About 6.75 tetrahedra per point for uniform data, plus the hull's infinite cells; the
+    // reserve is virtual memory until used.
+    let mut builder = insert::Builder::new(&sorted, &order, n * 7 + 64);
     let mut dup_of: Vec<(u32, u32)> = Vec::new();
     for v in 4..n as u32 {
         if let Some(w) = builder.insert(v) {
@@ -196,48 +197,57 @@ fn initial_simplex_first(points: &[DVec3], order: &mut [u32]) -> Result<(), Dela
 /// Drops the infinite (and dead) cells and the duplicate vertices, renumbering in place, so
 /// that peak memory stays at the construction's.
 fn compact(
-    mut tds: tds::Tds,
+    tds: tds::Tds,
     mut points: Vec<DVec3>,
     mut order: Vec<u32>,
     dup_of: &[(u32, u32)],
 ) -> (TetMesh, Vec<u32>) {
-    let nt = tds.verts.len();
+    let mut cells = tds.cells;
+    let nt = cells.len();
     let mut dead = BitSet::default();
-    for (t, v) in tds.verts.iter().enumerate() {
-        if v.contains(&INFINITE) {
+    for (t, c) in cells.iter().enumerate() {
+        if c.v.contains(&INFINITE) {
             dead.insert(t as u32);
         }
     }
     let cell_id = PrefixRank::new(&dead, nt);
+    let dead_count: usize = (0..nt.div_ceil(64))
+        .map(|b| dead.word(b).count_ones() as usize)
+        .sum();
+    let kept = nt - dead_count;
     let mut removed_vertices = BitSet::default();
     for &(v, _) in dup_of {
         removed_vertices.insert(v);
     }
     let vertex_id = PrefixRank::new(&removed_vertices, points.len());
-    let mut kept = 0usize;
-    for t in 0..nt {
-        if dead.contains(t as u32) {
-            continue;
-        }
-        let v = tds.verts[t];
-        tds.verts[kept] = if dup_of.is_empty() {
-            v
-        } else {
-            v.map(|w| vertex_id.rank(w))
-        };
-        tds.nbrs[kept] = tds.nbrs[t].map(|n| {
-            if dead.contains(n) {
-                NO_NEIGHBOR
-            } else {
-                cell_id.rank(n)
+    // Zeroed allocations are not resident until written; filling them from the back while
+    // releasing the cells' tail keeps the peak near the construction's own.
+    let mut tets = vec![[0u32; 4]; kept];
+    let mut neighbors = vec![[0u32; 4]; kept];
+    const CHUNK: usize = 1 << 15;
+    while !cells.is_empty() {
+        let start = cells.len().saturating_sub(CHUNK);
+        for (t, c) in cells.iter().enumerate().skip(start) {
+            if dead.contains(t as u32) {
+                continue;
             }
-        });
-        kept += 1;
+            let id = cell_id.rank(t as u32) as usize;
+            tets[id] = if dup_of.is_empty() {
+                c.v
+            } else {
+                c.v.map(|w| vertex_id.rank(w))
+            };
+            neighbors[id] = c.n.map(|n| {
+                if dead.contains(n) {
+                    NO_NEIGHBOR
+                } else {
+                    cell_id.rank(n)
+                }
+            });
+        }
+        cells.truncate(start);
+        cells.shrink_to_fit();
     }
-    tds.verts.truncate(kept);
-    tds.nbrs.truncate(kept);
-    tds.verts.shrink_to_fit();
-    tds.nbrs.shrink_to_fit();
     if !dup_of.is_empty() {
         let mut w = 0;
         for v in 0..points.len() {
@@ -253,8 +263,8 @@ fn compact(
     (
         TetMesh {
             points,
-            tets: tds.verts,
-            neighbors: tds.nbrs,
+            tets,
+            neighbors,
         },
         order,
     )

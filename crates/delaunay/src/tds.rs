@@ -43,26 +43,43 @@ impl BitSet {
     }
 }
 
+/// One tetrahedron: vertices and the neighbours across the faces opposite them, side by side
+/// in 32 bytes, so that visiting a cell touches one place in memory instead of two. (Not
+/// over-aligned: a larger alignment would make every reallocation a copy.)
+#[derive(Clone, Copy, Debug)]
+#[repr(C)]
+pub(crate) struct Cell {
+    pub(crate) v: [u32; 4],
+    pub(crate) n: [u32; 4],
+}
+
+impl Cell {
+    /// A free slot: all-infinite cells are dropped by compaction.
+    pub(crate) const DEAD: Cell = Cell {
+        v: [INFINITE; 4],
+        n: [INFINITE; 4],
+    };
+}
+
 /// Tetrahedra with their neighbours. Face `i` is opposite vertex slot `i`; every
 /// tetrahedron is positively oriented, the infinite ones as if the infinite vertex were a
 /// point far outside their finite face.
 #[derive(Default)]
 pub(crate) struct Tds {
-    pub(crate) verts: Vec<[u32; 4]>,
-    pub(crate) nbrs: Vec<[u32; 4]>,
+    pub(crate) cells: Vec<Cell>,
 }
 
 impl Tds {
     /// Slot of the infinite vertex in tetrahedron `t`, if it has one.
     #[inline]
     pub(crate) fn infinite_slot(&self, t: u32) -> Option<usize> {
-        self.verts[t as usize].iter().position(|&v| v == INFINITE)
+        self.cells[t as usize].v.iter().position(|&v| v == INFINITE)
     }
 
     /// The face of `n` that it shares with `t`.
     #[inline]
     pub(crate) fn back_face(&self, n: u32, t: u32) -> usize {
-        let nb = self.nbrs[n as usize];
+        let nb = self.cells[n as usize].n;
         // Every stored adjacency is symmetric, so one of the four matches.
         (0..3).find(|&j| nb[j] == t).unwrap_or(3)
     }

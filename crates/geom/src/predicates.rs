@@ -6,7 +6,12 @@
 //!    from the largest coordinate differences (Meyer & Pion's scheme, with Shewchuk's stage-A
 //!    constants times the permanent's bound, so the bound is rigorous for the evaluation order
 //!    used here);
-//! 2. `robust` (Shewchuk's adaptive predicates): stage A with the exact permanent, stage B on
+//! 2. an *exact small-integer stage*: when every coordinate difference is computed without
+//!    rounding and all of them are integer multiples of one power of two within a few tens
+//!    of bits (lattices with integer or dyadic spacing, the paper's main case, and quantized
+//!    data), the determinant is evaluated exactly in `i64`/`i128`. This settles the exact
+//!    zeros of cospherical lattice cells in a few nanoseconds instead of expansion arithmetic;
+//! 3. `robust` (Shewchuk's adaptive predicates): stage A with the exact permanent, stage B on
 //!    the rounded differences (which is already exact, and returns exact zeros, when the
 //!    differences have no rounding error, as on lattices with integer or dyadic spacing),
 //!    stage C, and only then full expansion arithmetic.
@@ -96,6 +101,9 @@ fn orient3d_raw(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
             return det;
         }
     }
+    if let Some(det) = orient3d_small_int([ad, bd, cd], [a, b, c], d) {
+        return det;
+    }
     robust::orient3d(coord(a), coord(b), coord(c), coord(d))
 }
 
@@ -130,7 +138,97 @@ fn insphere_raw(a: DVec3, b: DVec3, c: DVec3, d: DVec3, e: DVec3) -> f64 {
             return det;
         }
     }
+    if let Some(det) = insphere_small_int([ae, be, ce, de], [a, b, c, d], e) {
+        return det;
+    }
     robust::insphere(coord(a), coord(b), coord(c), coord(d), coord(e))
+}
+
+/// Whether `x − y` was computed without rounding (the tail of Knuth's two-diff is zero).
+#[inline]
+fn exact_difference(x: f64, y: f64, diff: f64) -> bool {
+    let y_virtual = x - diff;
+    let x_virtual = diff + y_virtual;
+    (x - x_virtual) + (y_virtual - y) == 0.0
+}
+
+/// The differences `p[i] − q`, already computed, scaled exactly to integers of magnitude
+/// below `2^max_bits`, if they all were exact and fit; `None` otherwise.
+///
+/// The scale is the power of two that brings the largest difference just below
+/// `2^max_bits`; every difference must then be an integer, which holds exactly when all of
+/// them are multiples of a common power of two spanning at most `max_bits` bits.
+#[inline]
+fn small_ints<const N: usize>(
+    diffs: [DVec3; N],
+    p: [DVec3; N],
+    q: DVec3,
+    max_bits: i32,
+) -> Option<[[i64; 3]; N]> {
+    let mut largest = DVec3::ZERO;
+    for d in &diffs {
+        largest = largest.max(d.abs());
+    }
+    let m = largest.max_element();
+    if m == 0.0 {
+        return Some([[0; 3]; N]);
+    }
+    let biased = ((m.to_bits() >> 52) & 0x7ff) as i32;
+    if biased == 0 {
+        return None; // subnormal: leave it to robust
+    }
+    // m < 2^(biased − 1022), so m·scale < 2^max_bits.
+    let scale = 2f64.powi(max_bits + 1022 - biased);
+    let mut out = [[0i64; 3]; N];
+    for i in 0..N {
+        let scaled = diffs[i] * scale;
+        if scaled != scaled.trunc() {
+            return None;
+        }
+        for k in 0..3 {
+            if !exact_difference(p[i][k], q[k], diffs[i][k]) {
+                return None;
+            }
+            out[i][k] = scaled[k] as i64;
+        }
+    }
+    Some(out)
+}
+
+#[inline]
+fn sign_f64(v: i128) -> f64 {
+    v.signum() as f64
+}
+
+/// `det(ad, bd, cd)` exactly, for differences of at most 40 bits (|det| < 6·2^120).
+#[inline]
+fn orient3d_small_int(diffs: [DVec3; 3], p: [DVec3; 3], d: DVec3) -> Option<f64> {
+    let [a, b, c] = small_ints(diffs, p, d, 40)?;
+    let m = |x: i64, y: i64, z: i64, w: i64| {
+        i128::from(x) * i128::from(y) - i128::from(z) * i128::from(w)
+    };
+    let det = i128::from(a[2]) * m(b[0], c[1], c[0], b[1])
+        + i128::from(b[2]) * m(c[0], a[1], a[0], c[1])
+        + i128::from(c[2]) * m(a[0], b[1], b[0], a[1]);
+    Some(sign_f64(det))
+}
+
+/// robust's insphere determinant exactly, for differences of at most 22 bits
+/// (|det| < 4·3·2^44·6·2^66 < 2^117).
+#[inline]
+fn insphere_small_int(diffs: [DVec3; 4], p: [DVec3; 4], e: DVec3) -> Option<f64> {
+    let [a, b, c, d] = small_ints(diffs, p, e, 22)?;
+    // 2x2 minors fit in i64 (< 2^45); 3x3 minors and the result need i128.
+    let m2 = |u: [i64; 3], v: [i64; 3]| u[0] * v[1] - v[0] * u[1];
+    let (ab, bc, cd, da, ac, bd) = (m2(a, b), m2(b, c), m2(c, d), m2(d, a), m2(a, c), m2(b, d));
+    let w = i128::from;
+    let abc = w(a[2]) * w(bc) - w(b[2]) * w(ac) + w(c[2]) * w(ab);
+    let bcd = w(b[2]) * w(cd) - w(c[2]) * w(bd) + w(d[2]) * w(bc);
+    let cda = w(c[2]) * w(da) + w(d[2]) * w(ac) + w(a[2]) * w(cd);
+    let dab = w(d[2]) * w(ab) + w(a[2]) * w(bd) + w(b[2]) * w(da);
+    let lift = |u: [i64; 3]| w(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    let det = (lift(d) * abc - lift(c) * dab) + (lift(b) * cda - lift(a) * bcd);
+    Some(sign_f64(det))
 }
 
 /// Exact orientation of `d` relative to the oriented plane through `a`, `b`, `c`.
