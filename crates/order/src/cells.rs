@@ -279,9 +279,24 @@ impl CellMesh {
                     let c = cell(i, j, k);
                     // −x, −y, −z faces: shared with the previous cell or on the boundary,
                     // owned by this cell and oriented outward (towards −axis).
-                    let xm = [v(i, j, k), v(i, j, k + 1), v(i, j + 1, k + 1), v(i, j + 1, k)];
-                    let ym = [v(i, j, k), v(i + 1, j, k), v(i + 1, j, k + 1), v(i, j, k + 1)];
-                    let zm = [v(i, j, k), v(i, j + 1, k), v(i + 1, j + 1, k), v(i + 1, j, k)];
+                    let xm = [
+                        v(i, j, k),
+                        v(i, j, k + 1),
+                        v(i, j + 1, k + 1),
+                        v(i, j + 1, k),
+                    ];
+                    let ym = [
+                        v(i, j, k),
+                        v(i + 1, j, k),
+                        v(i + 1, j, k + 1),
+                        v(i, j, k + 1),
+                    ];
+                    let zm = [
+                        v(i, j, k),
+                        v(i, j + 1, k),
+                        v(i + 1, j + 1, k),
+                        v(i + 1, j, k),
+                    ];
                     let prev = |d: bool, p: u32| if d { p } else { NO_CELL };
                     add(&mut b, xm, c, prev(i > 0, c.wrapping_sub(1)));
                     add(&mut b, ym, c, prev(j > 0, c.wrapping_sub(cx as u32)));

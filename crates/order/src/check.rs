@@ -67,7 +67,9 @@ pub enum OrderCheckError {
     },
     /// The eye is strictly on `front`'s side of the face shared with `back`, but `back` comes
     /// first (in front-to-back terms).
-    #[error("tet {front} is in front of its neighbour {back} across face {face} but is listed after it")]
+    #[error(
+        "tet {front} is in front of its neighbour {back} across face {face} but is listed after it"
+    )]
     Violated {
         /// The cell that must come first front to back.
         front: u32,

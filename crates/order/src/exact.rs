@@ -110,19 +110,67 @@ fn sign_of_expansion(e: &[f64]) -> Orientation {
     }
 }
 
-/// The exact stage: every difference as `hi + lo`, every monomial `±d_i·u_j·w_k` expanded into
-/// products of doubles, each product split exactly, all summed into one expansion.
+/// `⌊log₂ |x|⌋` for a finite non-zero `x` (subnormals included).
+fn exponent(x: f64) -> i32 {
+    let e = ((x.to_bits() >> 52) & 0x7ff) as i32;
+    if e == 0 {
+        exponent(x * 2f64.powi(600)) - 600
+    } else {
+        e - 1023
+    }
+}
+
+/// `x · 2^k`, exact when the result is a normal number (applied in steps so that the factor
+/// itself never overflows).
+fn scale2(mut x: f64, mut k: i32) -> f64 {
+    while k > 600 {
+        x *= 2f64.powi(600);
+        k -= 600;
+    }
+    while k < -600 {
+        x *= 2f64.powi(-600);
+        k += 600;
+    }
+    x * 2f64.powi(k)
+}
+
+/// Exponent that brings the largest magnitude in `xs` to `[1, 2)`; 0 if all are zero.
+fn normalizer(xs: &[f64]) -> i32 {
+    xs.iter()
+        .filter(|x| **x != 0.0)
+        .map(|&x| -exponent(x))
+        .min()
+        .unwrap_or(0)
+}
+
+/// The exact stage. The sign of `det[b − a, c − a, d]` is unchanged by scaling the points by
+/// one power of two, `d` by another, and then `b − a` and `c − a` by a third, so inputs are
+/// normalized to magnitudes near 1 first: no difference overflows, no product underflows
+/// (unless coordinates within one input span more than ~2⁹⁰⁰, where the negligible terms could
+/// underflow). Then every difference becomes a two-term expansion, every monomial
+/// `±d_i·u_j·w_k` is expanded into products of doubles split exactly, and all are summed into
+/// one expansion.
 #[cold]
 fn exact_direction_sign(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> Orientation {
+    let k = normalizer(&[a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z]);
+    let s = |p: DVec3| DVec3::new(scale2(p.x, k), scale2(p.y, k), scale2(p.z, k));
+    let (a, b, c) = (s(a), s(b), s(c));
+    let kd = normalizer(&[d.x, d.y, d.z]);
+    let dd = [scale2(d.x, kd), scale2(d.y, kd), scale2(d.z, kd)];
     let diff = |p: f64, q: f64| {
         let x = p - q;
         let bv = p - x;
         let av = x + bv;
         [x, (p - av) + (bv - q)]
     };
-    let u = [diff(b.x, a.x), diff(b.y, a.y), diff(b.z, a.z)];
-    let w = [diff(c.x, a.x), diff(c.y, a.y), diff(c.z, a.z)];
-    let dd = [d.x, d.y, d.z];
+    let mut u = [diff(b.x, a.x), diff(b.y, a.y), diff(b.z, a.z)];
+    let mut w = [diff(c.x, a.x), diff(c.y, a.y), diff(c.z, a.z)];
+    for v in [&mut u, &mut w] {
+        let kv = normalizer(&v.iter().map(|p| p[0]).collect::<Vec<_>>());
+        for p in v.iter_mut() {
+            *p = [scale2(p[0], kv), scale2(p[1], kv)];
+        }
+    }
     let mut sum = Vec::with_capacity(32);
     // n_i = u_j w_k − u_k w_j for (i, j, k) cyclic; the determinant is Σ_i d_i n_i.
     for i in 0..3 {
@@ -170,7 +218,12 @@ mod tests {
         // themselves inexact in f64 — but exact in the expansion stage.
         let big = 1i64 << 52;
         let cases = [
-            ([big, big, big], [big + 1, big, big], [big, big + 1, big], [0, 0, 1]),
+            (
+                [big, big, big],
+                [big + 1, big, big],
+                [big, big + 1, big],
+                [0, 0, 1],
+            ),
             ([big, 0, 0], [big + 3, 1, 0], [big + 6, 2, 0], [0, 0, 1]),
             ([-big, 5, 7], [big, 6, 8], [big, 7, 9], [1, -1, 1]),
             ([1, 2, 3], [4, 5, 6], [7, 8, 10], [1, 1, 1]),
@@ -182,7 +235,10 @@ mod tests {
                 reference(a, b, c, d),
                 "{a:?} {b:?} {c:?} {d:?}"
             );
-            assert_eq!(orient3d_direction(f(a), f(b), f(c), f(d)), reference(a, b, c, d));
+            assert_eq!(
+                orient3d_direction(f(a), f(b), f(c), f(d)),
+                reference(a, b, c, d)
+            );
         }
     }
 
@@ -204,9 +260,31 @@ mod tests {
     fn tiny_and_huge_magnitudes_abstain_from_the_filter() {
         let s = 1e-200;
         let (a, b, c) = (DVec3::ZERO, DVec3::X * s, DVec3::Y * s);
-        assert_eq!(orient3d_direction(a, b, c, DVec3::Z * s), Orientation::Positive);
+        assert_eq!(
+            orient3d_direction(a, b, c, DVec3::Z * s),
+            Orientation::Positive
+        );
         let h = 1e150;
         let (a, b, c) = (DVec3::ZERO, DVec3::X * h, DVec3::Y * h);
-        assert_eq!(orient3d_direction(a, b, c, -DVec3::Z * h), Orientation::Negative);
+        assert_eq!(
+            orient3d_direction(a, b, c, -DVec3::Z * h),
+            Orientation::Negative
+        );
+        // Opposite huge coordinates: b − a overflows in plain f64.
+        let m = f64::MAX / 2.0;
+        let (a, b, c) = (
+            DVec3::new(-m, 0.0, 0.0),
+            DVec3::new(m, 0.0, 0.0),
+            DVec3::new(-m, m, 0.0),
+        );
+        assert_eq!(orient3d_direction(a, b, c, DVec3::Z), Orientation::Positive);
+        // A tiny face far from the origin, with a subnormal direction.
+        let (a, b, c) = (
+            DVec3::splat(1e10),
+            DVec3::splat(1e10) + DVec3::X * 1e-6,
+            DVec3::splat(1e10) + DVec3::Y * 1e-6,
+        );
+        let d = DVec3::new(1e-310, -2e-310, 3e-310);
+        assert_eq!(orient3d_direction(a, b, c, d), Orientation::Positive);
     }
 }

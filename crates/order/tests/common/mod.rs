@@ -109,7 +109,10 @@ pub fn five_tet_lattice(n: [usize; 3], spacing: DVec3, origin: DVec3) -> TetMesh
                     .copied()
                     .filter(|c| (c[0] + c[1] + c[2]) % 2 == 0)
                     .collect();
-                tets.push(positive(&pts, [v(even[0]), v(even[1]), v(even[2]), v(even[3])]));
+                tets.push(positive(
+                    &pts,
+                    [v(even[0]), v(even[1]), v(even[2]), v(even[3])],
+                ));
                 for o in corners.iter().filter(|c| (c[0] + c[1] + c[2]) % 2 == 1) {
                     let mut tet = [v(*o); 4];
                     let mut s = 1;
@@ -263,8 +266,7 @@ pub fn eyes(mesh: &TetMesh, seed: u64) -> Vec<DVec3> {
         let t = r.gen_range(0..mesh.tets.len());
         out.push(mesh.tet_points(t).iter().copied().sum::<DVec3>() * 0.25);
         let f = interior_faces(mesh);
-        if let Some(&(t, i, _)) = f.get(r.gen_range(0..f.len().max(1)).min(f.len().max(1) - 1))
-        {
+        if let Some(&(t, i, _)) = f.get(r.gen_range(0..f.len().max(1)).min(f.len().max(1) - 1)) {
             let [a, b, cc] = mesh.face_vertices(t, i).map(|v| mesh.points[v as usize]);
             // a + (b − a) * 2 lies on the face's line, so on its plane, when exact; the
             // vertex a itself always does.

@@ -1,0 +1,414 @@
+//! The power sort's contract, checked exactly: every interior face is respected, on lattices
+//! (ties), spheres and slabs (slivers), random, scaled and translated point sets, from eyes
+//! outside, inside, on face planes, far away, and orthographic directions. Edelsbrunner's
+//! lemma is checked against an exact rational evaluation of `g`.
+
+mod common;
+
+use common::*;
+use num_rational::BigRational;
+use num_traits::Zero;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed};
+use tetcloud_geom::{insphere, DVec3, Orientation, SphereSide, TetMesh};
+use tetcloud_order::{check_order, OrderError, PowerSort, SortAlgorithm, SortDirection, View};
+
+/// Sorts `mesh` for every view in `views`, in both directions and with both sort algorithms,
+/// and checks each result exactly. Returns the total number of repaired violations.
+fn sort_and_check(mesh: &TetMesh, views: &[View]) -> usize {
+    let mut repaired = 0;
+    let radix = PowerSort::new(mesh).expect("valid mesh");
+    let cmp = PowerSort::new(mesh)
+        .expect("valid mesh")
+        .with_algorithm(SortAlgorithm::ParallelComparison);
+    for view in views {
+        let a = radix
+            .order(view, SortDirection::FrontToBack)
+            .expect("acyclic");
+        check_order(mesh, view, &a.cells, SortDirection::FrontToBack)
+            .unwrap_or_else(|e| panic!("{view:?}: {e}"));
+        repaired += a.stats.violations;
+        let b = cmp
+            .order(view, SortDirection::BackToFront)
+            .expect("acyclic");
+        check_order(mesh, view, &b.cells, SortDirection::BackToFront)
+            .unwrap_or_else(|e| panic!("{view:?}: {e}"));
+        let mut rev = b.cells.clone();
+        rev.reverse();
+        assert_eq!(rev, a.cells, "both algorithms give one order");
+    }
+    repaired
+}
+
+fn views_for(mesh: &TetMesh, seed: u64) -> Vec<View> {
+    let mut v: Vec<View> = eyes(mesh, seed)
+        .into_iter()
+        .map(|eye| View::Perspective { eye })
+        .collect();
+    v.extend(
+        directions(seed)
+            .into_iter()
+            .map(|direction| View::Orthographic { direction }),
+    );
+    v
+}
+
+fn delaunay(points: Vec<DVec3>) -> TetMesh {
+    tetcloud_delaunay::triangulate(points)
+        .expect("triangulable")
+        .mesh
+}
+
+// ---------------------------------------------------------------------------------------
+// Exact rational oracle for g.
+
+type Q = BigRational;
+
+fn q(x: f64) -> Q {
+    Q::from_float(x).expect("finite")
+}
+
+fn qv(p: DVec3) -> [Q; 3] {
+    [q(p.x), q(p.y), q(p.z)]
+}
+
+fn dot(a: &[Q; 3], b: &[Q; 3]) -> Q {
+    &a[0] * &b[0] + &a[1] * &b[1] + &a[2] * &b[2]
+}
+
+fn sub(a: &[Q; 3], b: &[Q; 3]) -> [Q; 3] {
+    [&a[0] - &b[0], &a[1] - &b[1], &a[2] - &b[2]]
+}
+
+fn det3(r: &[[Q; 3]; 3]) -> Q {
+    &r[0][0] * (&r[1][1] * &r[2][2] - &r[1][2] * &r[2][1])
+        - &r[0][1] * (&r[1][0] * &r[2][2] - &r[1][2] * &r[2][0])
+        + &r[0][2] * (&r[1][0] * &r[2][1] - &r[1][1] * &r[2][0])
+}
+
+/// Exact circumcentre: solves `2(p_i − p_0)·C = |p_i|² − |p_0|²`.
+fn circumcenter(p: [DVec3; 4]) -> [Q; 3] {
+    let p: Vec<[Q; 3]> = p.iter().map(|&x| qv(x)).collect();
+    let two = q(2.0);
+    let rows: [[Q; 3]; 3] = std::array::from_fn(|i| {
+        let d = sub(&p[i + 1], &p[0]);
+        [&two * &d[0], &two * &d[1], &two * &d[2]]
+    });
+    let rhs: [Q; 3] = std::array::from_fn(|i| dot(&p[i + 1], &p[i + 1]) - dot(&p[0], &p[0]));
+    let det = det3(&rows);
+    std::array::from_fn(|col| {
+        let mut m = rows.clone();
+        for (r, row) in m.iter_mut().enumerate() {
+            row[col] = rhs[r].clone();
+        }
+        det3(&m) / &det
+    })
+}
+
+/// `(g(V, A))` for a perspective eye; `(d·C, |C|² − r²)` for an orthographic one (compared
+/// lexicographically, the limit of `g` as the eye recedes along `−d`).
+fn exact_key(view: &View, c: &[Q; 3], p0: DVec3) -> (Q, Q) {
+    let a = qv(p0);
+    let ca = sub(&a, c);
+    let r2 = dot(&ca, &ca);
+    match *view {
+        View::Perspective { eye } => {
+            let vc = sub(&qv(eye), c);
+            (dot(&vc, &vc) - r2, Q::zero())
+        }
+        View::Orthographic { direction } => (dot(&qv(direction), c), dot(c, c) - r2),
+    }
+}
+
+/// Edelsbrunner's lemma on every tie-free interior face, exactly: the cell on the eye's side
+/// has the smaller `g`; on the face's plane the two `g` are equal.
+fn check_lemma(mesh: &TetMesh, views: &[View]) -> usize {
+    let centers: Vec<[Q; 3]> = (0..mesh.num_tets())
+        .map(|t| circumcenter(mesh.tet_points(t)))
+        .collect();
+    let mut checked = 0;
+    for (t, i, n) in interior_faces(mesh) {
+        let far = mesh.tets[n]
+            .iter()
+            .copied()
+            .find(|v| !mesh.tets[t].contains(v))
+            .expect("neighbour has a far vertex");
+        let pt = mesh.tet_points(t);
+        let tie = insphere(pt[0], pt[1], pt[2], pt[3], mesh.points[far as usize]) == SphereSide::On;
+        if tie {
+            continue;
+        }
+        let [a, b, c] = mesh.face_vertices(t, i).map(|v| mesh.points[v as usize]);
+        for view in views {
+            let gt = exact_key(view, &centers[t], pt[0]);
+            let gn = exact_key(view, &centers[n], mesh.tet_points(n)[0]);
+            match view.side_of(a, b, c) {
+                Orientation::Negative => assert!(gt < gn, "face {t}/{i}: {view:?}"),
+                Orientation::Positive => assert!(gn < gt, "face {t}/{i}: {view:?}"),
+                Orientation::Zero => {
+                    if let View::Perspective { .. } = view {
+                        assert!(gt == gn, "on the plane g ties: face {t}/{i}");
+                    }
+                }
+            }
+            checked += 1;
+        }
+    }
+    checked
+}
+
+// ---------------------------------------------------------------------------------------
+// Named cases.
+
+#[test]
+fn kuhn_lattice_from_many_eyes() {
+    for (spacing, origin) in [
+        (DVec3::ONE, DVec3::ZERO),
+        (DVec3::splat(0.1), DVec3::ZERO),
+        (DVec3::new(0.3, 0.7, 1.1), DVec3::splat(1e6)),
+        (DVec3::splat(1e-90), DVec3::splat(-3e-89)),
+    ] {
+        let mesh = kuhn_lattice([4, 3, 5], spacing, origin);
+        let mut views = views_for(&mesh, 11);
+        // Eyes on lattice planes and on cube diagonals: maximal ties.
+        let s = spacing;
+        for e in [
+            DVec3::new(2.0, 1.5, 2.5),
+            DVec3::new(-3.0, -3.0, -3.0),
+            DVec3::new(2.0, 2.0, -1.0),
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(10.0, 1.0, 2.0),
+        ] {
+            views.push(View::Perspective {
+                eye: origin + e * s,
+            });
+        }
+        sort_and_check(&mesh, &views);
+    }
+}
+
+#[test]
+fn five_tet_lattice_from_many_eyes() {
+    for (spacing, origin) in [
+        (DVec3::ONE, DVec3::ZERO),
+        (DVec3::splat(0.1), DVec3::splat(-7.3)),
+    ] {
+        let mesh = five_tet_lattice([4, 4, 3], spacing, origin);
+        let mut views = views_for(&mesh, 5);
+        views.push(View::Perspective {
+            eye: origin + DVec3::new(2.0, 2.0, 1.5) * spacing,
+        });
+        sort_and_check(&mesh, &views);
+    }
+}
+
+#[test]
+fn lemma_holds_exactly_on_random_delaunay_meshes() {
+    for seed in 0..4 {
+        let pts = random_points(seed, 40, 1.0, DVec3::ZERO);
+        let mesh = delaunay(pts);
+        let views = views_for(&mesh, seed + 100);
+        assert!(check_lemma(&mesh, &views) > 100);
+        sort_and_check(&mesh, &views);
+    }
+}
+
+#[test]
+fn lemma_holds_exactly_on_brute_force_meshes() {
+    for seed in 0..6 {
+        let pts = random_points(seed, 11, 1.0, DVec3::new(3.0, -2.0, 1.0));
+        let Some(mesh) = brute_delaunay(pts) else {
+            continue;
+        };
+        let views = views_for(&mesh, seed);
+        check_lemma(&mesh, &views);
+        sort_and_check(&mesh, &views);
+    }
+}
+
+#[test]
+fn lemma_holds_on_lattice_faces_between_cubes() {
+    // Within a cube every pair ties; between cubes the lemma is strict.
+    let mesh = kuhn_lattice([2, 2, 2], DVec3::splat(0.25), DVec3::splat(0.125));
+    let views = views_for(&mesh, 3);
+    assert!(check_lemma(&mesh, &views) > 0);
+}
+
+#[test]
+fn random_delaunay_thousands_of_points_need_and_get_repair() {
+    let mut repaired = 0;
+    for seed in 0..3 {
+        let mesh = delaunay(random_points(seed, 3000, 1.0, DVec3::ZERO));
+        let mut views = views_for(&mesh, seed);
+        // Eyes just off face planes: near-ties everywhere near the eye.
+        for (t, i, _) in interior_faces(&mesh).into_iter().step_by(997).take(4) {
+            let [a, b, c] = mesh.face_vertices(t, i).map(|v| mesh.points[v as usize]);
+            views.push(View::Perspective {
+                eye: a + (b - a) * 3.0 + (c - a) * 2.0,
+            });
+        }
+        repaired += sort_and_check(&mesh, &views);
+    }
+    eprintln!("repaired violations over all views: {repaired}");
+}
+
+#[test]
+fn spheres_slabs_and_extreme_scales() {
+    let cases: Vec<Vec<DVec3>> = vec![
+        sphere_points(1, 400, 1.0),
+        sphere_points(2, 300, 1e-40),
+        slab_points(3, 500, 1e-6),
+        slab_points(4, 300, 1e-12),
+        random_points(5, 400, 1e50, DVec3::ZERO),
+        random_points(6, 400, 1.0, DVec3::splat(1e7)),
+        random_points(7, 400, 1e-3, DVec3::new(-5e4, 3e4, 1e4)),
+    ];
+    for (k, pts) in cases.into_iter().enumerate() {
+        let mesh = delaunay(pts);
+        let views = views_for(&mesh, k as u64);
+        sort_and_check(&mesh, &views);
+    }
+}
+
+#[test]
+fn eye_exactly_on_face_planes_and_at_vertices() {
+    let mesh = delaunay(random_points(9, 500, 1.0, DVec3::ZERO));
+    let mut views = Vec::new();
+    for (t, i, _) in interior_faces(&mesh).into_iter().step_by(50) {
+        let [a, ..] = mesh.face_vertices(t, i).map(|v| mesh.points[v as usize]);
+        views.push(View::Perspective { eye: a });
+    }
+    for v in mesh.points.iter().step_by(37) {
+        views.push(View::Perspective { eye: *v });
+    }
+    sort_and_check(&mesh, &views);
+}
+
+#[test]
+fn orthographic_along_face_planes() {
+    // Directions lying exactly in lattice face planes and along face diagonals.
+    let mesh = kuhn_lattice([3, 3, 3], DVec3::splat(0.1), DVec3::ZERO);
+    let views: Vec<View> = [
+        DVec3::X,
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(1.0, -1.0, 0.0),
+        DVec3::new(0.0, 1.0, 1.0),
+        DVec3::new(1.0, 1.0, 1.0),
+        DVec3::new(-1.0, 1.0, 1.0),
+        DVec3::new(1e-300, 1.0, 0.0),
+    ]
+    .into_iter()
+    .map(|direction| View::Orthographic { direction })
+    .collect();
+    sort_and_check(&mesh, &views);
+}
+
+#[test]
+fn bad_views_and_meshes_are_errors() {
+    let mesh = kuhn_lattice([1, 1, 1], DVec3::ONE, DVec3::ZERO);
+    let s = PowerSort::new(&mesh).expect("valid");
+    let bad = [
+        View::Perspective {
+            eye: DVec3::new(f64::NAN, 0.0, 0.0),
+        },
+        View::Perspective {
+            eye: DVec3::splat(f64::INFINITY),
+        },
+        View::Orthographic {
+            direction: DVec3::ZERO,
+        },
+    ];
+    for v in bad {
+        assert!(s.order(&v, SortDirection::FrontToBack).is_err());
+    }
+    let mut broken = mesh.clone();
+    broken.neighbors[0][0] = 1000;
+    assert!(matches!(
+        PowerSort::new(&broken),
+        Err(OrderError::BadAdjacency { .. })
+    ));
+    let mut flat = mesh.clone();
+    flat.points[flat.tets[0][3] as usize] = flat.points[flat.tets[0][0] as usize];
+    assert!(PowerSort::new(&flat).is_err());
+    let mut nan = mesh.clone();
+    nan.points[0].x = f64::NAN;
+    assert!(matches!(
+        PowerSort::new(&nan),
+        Err(OrderError::NonFinitePoint { .. })
+    ));
+    let empty = TetMesh::default();
+    let s = PowerSort::new(&empty).expect("empty is fine");
+    let o = s
+        .order(
+            &View::Perspective { eye: DVec3::ZERO },
+            SortDirection::FrontToBack,
+        )
+        .expect("empty");
+    assert!(o.cells.is_empty());
+}
+
+// ---------------------------------------------------------------------------------------
+// Properties.
+
+fn config(cases: u32) -> Config {
+    Config {
+        cases,
+        rng_seed: RngSeed::Fixed(0x7e7c_0de5),
+        failure_persistence: None,
+        ..Config::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(config(24))]
+
+    #[test]
+    fn power_sort_respects_every_face(
+        seed in any::<u64>(),
+        n in 5usize..400,
+        kind in 0u8..5,
+        scale_exp in -40i32..40,
+        offset in -1e6f64..1e6,
+    ) {
+        let scale = 2f64.powi(scale_exp) * 1.37;
+        let off = DVec3::new(offset, -0.5 * offset, 0.25 * offset) * scale;
+        let pts = match kind {
+            0 => random_points(seed, n, scale, off),
+            1 => sphere_points(seed, n.max(8), scale).into_iter().map(|p| p + off).collect(),
+            2 => slab_points(seed, n, 1e-7).into_iter().map(|p| p * scale + off).collect(),
+            3 => {
+                // A jittered-free lattice with random spacing: cospherical, tied.
+                let s = DVec3::new(1.0, 1.3, 0.7) * scale;
+                let m = (n as f64).cbrt().ceil() as usize;
+                (0..m * m * m)
+                    .map(|i| off + DVec3::new((i % m) as f64, ((i / m) % m) as f64, (i / (m * m)) as f64) * s)
+                    .collect()
+            }
+            _ => random_points(seed, n.min(12), scale, off),
+        };
+        let mesh = if kind == 4 {
+            match brute_delaunay(pts) {
+                Some(m) => m,
+                None => return Ok(()),
+            }
+        } else {
+            match tetcloud_delaunay::triangulate(pts) {
+                Ok(t) => t.mesh,
+                Err(_) => return Ok(()),
+            }
+        };
+        let views = views_for(&mesh, seed ^ 0x5eed);
+        sort_and_check(&mesh, &views);
+    }
+}
+
+proptest! {
+    #![proptest_config(config(12))]
+
+    #[test]
+    fn lemma_on_small_random_meshes(seed in any::<u64>(), n in 6usize..30) {
+        let mesh = delaunay(random_points(seed, n, 1.0, DVec3::ZERO));
+        let views = views_for(&mesh, seed);
+        check_lemma(&mesh, &views);
+    }
+}
