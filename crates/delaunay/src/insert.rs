@@ -287,7 +287,7 @@ impl<'a> Builder<'a> {
                     continue;
                 }
                 // Face s of the new cell holds v and the edge of the two remaining slots.
-                let (x, y) = other_two(i, s);
+                let (x, y) = OTHER_TWO[i][s];
                 let (a, bb) = (tv[x], tv[y]);
                 let key = (u64::from(a.min(bb)) << 32) | u64::from(a.max(bb));
                 if let Some(code) = self.edge_match(key, (id << 2) | s as u32) {
@@ -333,14 +333,30 @@ impl<'a> Builder<'a> {
     }
 }
 
-/// The two slots of `0..4` other than `i` and `s` (distinct).
-#[inline]
-fn other_two(i: usize, s: usize) -> (usize, usize) {
-    let mut rest = (0..4).filter(|&k| k != i && k != s);
-    let x = rest.next().unwrap_or(0);
-    let y = rest.next().unwrap_or(0);
-    (x, y)
-}
+/// `OTHER_TWO[i][s]`: the two slots of `0..4` other than `i` and `s` (for `i ≠ s`).
+const OTHER_TWO: [[(usize, usize); 4]; 4] = {
+    let mut table = [[(0, 0); 4]; 4];
+    let mut i = 0;
+    while i < 4 {
+        let mut s = 0;
+        while s < 4 {
+            let mut found = [0usize; 2];
+            let mut n = 0;
+            let mut k = 0;
+            while k < 4 {
+                if k != i && k != s && n < 2 {
+                    found[n] = k;
+                    n += 1;
+                }
+                k += 1;
+            }
+            table[i][s] = (found[0], found[1]);
+            s += 1;
+        }
+        i += 1;
+    }
+    table
+};
 
 /// Links the faces of a handful of cells by comparing vertex sets (start-up only).
 fn link_by_faces(tds: &mut Tds) {

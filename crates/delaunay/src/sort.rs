@@ -8,20 +8,20 @@
 
 use tetcloud_geom::DVec3;
 
-/// Bits per axis of the Hilbert key (3 × 21 = 63 bits).
-const HILBERT_BITS: u32 = 21;
-/// Each BRIO round holds this fraction of the points of the next one.
+/// Bits per axis used by [`brio_order`]: 3 × 19 = 57 bits leave 4 for the round number.
+const MAX_BITS: u32 = 19;
+/// Each BRIO round holds this fraction of the points of the next one (a power of 1/2).
 const ROUND_RATIO: f64 = 0.125;
 /// Rounds below this size are not split further.
 const MIN_ROUND: usize = 1000;
 
-/// Hilbert index of a point with integer coordinates below `2^HILBERT_BITS`.
+/// Hilbert index of a point with integer coordinates below `2^bits` (`1 ≤ bits ≤ 21`).
 ///
 /// Skilling's transpose algorithm ("Programming the Hilbert curve", AIP Conf. Proc. 707,
 /// 2004): Gray-code the axes in place, then interleave the bits.
 #[must_use]
-pub fn hilbert_key(mut x: [u32; 3]) -> u64 {
-    let m = 1u32 << (HILBERT_BITS - 1);
+pub fn hilbert_key(mut x: [u32; 3], bits: u32) -> u64 {
+    let m = 1u32 << (bits - 1);
     let mut q = m;
     while q > 1 {
         let p = q - 1;
@@ -73,12 +73,6 @@ impl SplitMix64 {
         z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
         z ^ (z >> 31)
     }
-
-    /// Uniform in `0..n` (n > 0), by multiply-shift.
-    #[inline]
-    pub(crate) fn below(&mut self, n: usize) -> usize {
-        ((u128::from(self.next_u64()) * n as u128) >> 64) as usize
-    }
 }
 
 /// The insertion order of `points`: a permutation of `0..points.len()`, BRIO rounds each in
@@ -86,16 +80,18 @@ impl SplitMix64 {
 #[must_use]
 pub fn brio_order(points: &[DVec3], seed: u64) -> Vec<u32> {
     let n = points.len();
-    let mut order: Vec<u32> = (0..n as u32).collect();
     if n == 0 {
-        return order;
+        return Vec::new();
     }
     let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), &p| {
         (lo.min(p), hi.max(p))
     });
     let extent = (hi - lo).max_element();
+    // A grid of about 64 cells per point is fine enough to order them; fewer bits make the
+    // key cheaper.
+    let bits = ((usize::BITS - n.leading_zeros()) / 3 + 2).clamp(2, MAX_BITS);
     let scale = if extent > 0.0 {
-        (f64::from(1u32 << HILBERT_BITS) - 1.0) / extent
+        (f64::from(1u32 << bits) - 1.0) / extent
     } else {
         0.0
     };
@@ -103,25 +99,34 @@ pub fn brio_order(points: &[DVec3], seed: u64) -> Vec<u32> {
         let q = (p - lo) * scale;
         [q.x as u32, q.y as u32, q.z as u32]
     };
+    // BRIO rounds without a shuffle: each point draws its round from a geometric law (a
+    // point is in an earlier round with probability ROUND_RATIO per round), and one sort by
+    // (round, Hilbert key) lays the rounds out in order, each along the curve.
+    let rounds = {
+        let mut r = 0u32;
+        let mut size = n as f64;
+        while size > MIN_ROUND as f64 && r < 15 {
+            size *= ROUND_RATIO;
+            r += 1;
+        }
+        r
+    };
+    let levels_per_round = (1.0 / ROUND_RATIO).log2() as u32;
     let mut rng = SplitMix64(seed);
-    for i in (1..n).rev() {
-        order.swap(i, rng.below(i + 1));
-    }
-    let mut keyed: Vec<(u64, u32)> = order
+    let key_bits = 3 * bits;
+    let mut keyed: Vec<(u64, u32)> = points
         .iter()
-        .map(|&i| (hilbert_key(quantize(points[i as usize])), i))
+        .enumerate()
+        .map(|(i, &p)| {
+            let earlier = (rng.next_u64().leading_zeros() / levels_per_round).min(rounds);
+            let round = u64::from(rounds - earlier);
+            (
+                (round << key_bits) | hilbert_key(quantize(p), bits),
+                i as u32,
+            )
+        })
         .collect();
-    // Round boundaries: [0, b_k), [b_k, b_{k-1}), ..., [b_1, n).
-    let mut end = n;
-    while end > 0 {
-        let start = if end > MIN_ROUND {
-            (end as f64 * ROUND_RATIO) as usize
-        } else {
-            0
-        };
-        keyed[start..end].sort_unstable_by_key(|&(k, _)| k);
-        end = start;
-    }
+    keyed.sort_unstable_by_key(|&(k, _)| k);
     keyed.into_iter().map(|(_, i)| i).collect()
 }
 
@@ -133,12 +138,13 @@ mod tests {
     fn consecutive_hilbert_cells_are_face_adjacent() {
         // On the coarse 2^3 grid embedded at the top bits, consecutive keys differ by one
         // step along one axis: the defining property of a Hilbert curve.
-        let shift = HILBERT_BITS - 3;
+        let bits = 21;
+        let shift = bits - 3;
         let mut cells: Vec<(u64, [i64; 3])> = Vec::new();
         for x in 0..8u32 {
             for y in 0..8u32 {
                 for z in 0..8u32 {
-                    let k = hilbert_key([x << shift, y << shift, z << shift]);
+                    let k = hilbert_key([x << shift, y << shift, z << shift], bits);
                     cells.push((k, [x.into(), y.into(), z.into()]));
                 }
             }

@@ -7,8 +7,8 @@
 
 use std::collections::HashMap;
 
-use tetcloud_geom::{insphere, orient3d, simplex::signed_volume, Orientation, SphereSide, TetMesh};
 use tetcloud_geom::NO_NEIGHBOR;
+use tetcloud_geom::{insphere, orient3d, simplex::signed_volume, Orientation, SphereSide, TetMesh};
 
 /// A violated property, with the cells involved.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -248,7 +248,9 @@ pub fn check_delaunay(mesh: &TetMesh) -> Result<(), ValidationError> {
     for t in 0..mesh.num_tets() {
         for i in 0..4 {
             if mesh.neighbors[t][i] == NO_NEIGHBOR {
-                let f = mesh.face_vertices(t, i).map(|v| mesh.points[v as usize] - origin);
+                let f = mesh
+                    .face_vertices(t, i)
+                    .map(|v| mesh.points[v as usize] - origin);
                 // Outward face with the origin behind it: the cone has positive volume.
                 hull += signed_volume([tetcloud_geom::DVec3::ZERO, f[0], f[1], f[2]]);
             }
