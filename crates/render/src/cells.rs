@@ -1,0 +1,327 @@
+//! The cells the renderer draws: any mesh of convex polyhedra with planar faces.
+//!
+//! [`ConvexCells`] describes a mesh by vertex positions, the vertex ids of each cell, the
+//! cell's faces as lists of local vertex slots (counter-clockwise seen from outside) and the
+//! scalar field inside the cell ([`CellField`]). Tetrahedra ([`TetMesh`]) carry the unique
+//! linear interpolant (paper §4); axis-aligned boxes ([`BoxLattice`], the paper's 4096-cube
+//! test) carry the trilinear interpolant, evaluated exactly at a ray's entry and exit points
+//! and taken as linear in between, as the paper does for general polyhedra.
+//!
+//! [`face_plane`] turns a face into the outward plane the rasterizer uses. It is computed
+//! from the face's vertices in a *canonical* order (starting at the smallest vertex id), so the
+//! two cells sharing a face get bit-for-bit opposite planes: that is what makes shared faces
+//! seamless (see [`crate::raster`]).
+
+use tetcloud_geom::{mesh::FACE_VERTICES, simplex::plane_through, DVec3, TetMesh};
+
+use crate::geom_ext::{polygon_normal, tet_gradient};
+
+/// The scalar field inside one cell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CellField {
+    /// `f(x) = value + gradient·(x − origin)`.
+    Linear {
+        /// A point where `f = value` (a vertex of the cell).
+        origin: DVec3,
+        /// `f(origin)`.
+        value: f64,
+        /// `∇f`.
+        gradient: DVec3,
+    },
+    /// Trilinear on the box `[lo, hi]`, corner values in VTK hexahedron order (see
+    /// [`BoxLattice`]).
+    Trilinear {
+        /// Minimum corner.
+        lo: DVec3,
+        /// Maximum corner.
+        hi: DVec3,
+        /// Corner values.
+        values: [f64; 8],
+    },
+}
+
+impl CellField {
+    /// `f` at `x`.
+    #[must_use]
+    #[inline]
+    pub fn eval(&self, x: DVec3) -> f64 {
+        match *self {
+            CellField::Linear {
+                origin,
+                value,
+                gradient,
+            } => value + gradient.dot(x - origin),
+            CellField::Trilinear { lo, hi, values: v } => {
+                let r = ((x - lo) / (hi - lo)).clamp(DVec3::ZERO, DVec3::ONE);
+                let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
+                let z0 = lerp(lerp(v[0], v[1], r.x), lerp(v[3], v[2], r.x), r.y);
+                let z1 = lerp(lerp(v[4], v[5], r.x), lerp(v[7], v[6], r.x), r.y);
+                lerp(z0, z1, r.z)
+            }
+        }
+    }
+}
+
+/// A mesh of convex cells with planar faces, as the renderer consumes it.
+pub trait ConvexCells: Sync {
+    /// Number of cells.
+    fn num_cells(&self) -> usize;
+    /// Vertex positions.
+    fn points(&self) -> &[DVec3];
+    /// Vertex ids of `cell`.
+    fn cell_vertices(&self, cell: usize) -> &[u32];
+    /// Faces of `cell` as local vertex slots into [`ConvexCells::cell_vertices`], each
+    /// counter-clockwise seen from outside (right-hand normal pointing out).
+    fn cell_faces(&self, cell: usize) -> &'static [&'static [usize]];
+    /// The field inside `cell`, given per-vertex values.
+    fn cell_field(&self, cell: usize, values: &[f64]) -> CellField;
+}
+
+/// Tetrahedron faces as slices (geom's `FACE_VERTICES`, outward for positive tets).
+const TET_FACES: &[&[usize]] = &[
+    &FACE_VERTICES[0],
+    &FACE_VERTICES[1],
+    &FACE_VERTICES[2],
+    &FACE_VERTICES[3],
+];
+
+impl ConvexCells for TetMesh {
+    fn num_cells(&self) -> usize {
+        self.tets.len()
+    }
+    fn points(&self) -> &[DVec3] {
+        &self.points
+    }
+    fn cell_vertices(&self, cell: usize) -> &[u32] {
+        &self.tets[cell]
+    }
+    fn cell_faces(&self, _cell: usize) -> &'static [&'static [usize]] {
+        TET_FACES
+    }
+    fn cell_field(&self, cell: usize, values: &[f64]) -> CellField {
+        let ids = self.tets[cell];
+        let p = ids.map(|v| self.points[v as usize]);
+        let f = ids.map(|v| values[v as usize]);
+        CellField::Linear {
+            origin: p[0],
+            value: f[0],
+            gradient: tet_gradient(p, f).unwrap_or(DVec3::ZERO),
+        }
+    }
+}
+
+/// Faces of a VTK hexahedron (`0..4` the bottom quad counter-clockwise seen from above,
+/// `4..8` the top quad above them), outward.
+const HEX_FACES: &[&[usize]] = &[
+    &[0, 3, 2, 1],
+    &[4, 5, 6, 7],
+    &[0, 1, 5, 4],
+    &[1, 2, 6, 5],
+    &[2, 3, 7, 6],
+    &[3, 0, 4, 7],
+];
+
+/// A rectilinear lattice of axis-aligned boxes (hexahedral cells).
+///
+/// Vertex `(i, j, k)` has id `(i·ny + j)·nz + k` (x slowest, as in row-major `x, y, z` loops)
+/// and position `(xs[i], ys[j], zs[k])`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoxLattice {
+    dims: [usize; 3],
+    points: Vec<DVec3>,
+    cells: Vec<[u32; 8]>,
+}
+
+impl BoxLattice {
+    /// Builds the lattice on strictly increasing coordinate lists (at least 2 each);
+    /// `None` otherwise.
+    ///
+    /// ```
+    /// use tetcloud_render::{BoxLattice, ConvexCells};
+    /// let l = BoxLattice::new(&[0.0, 1.0, 2.0], &[0.0, 1.0], &[0.0, 1.0]).unwrap();
+    /// assert_eq!(l.num_cells(), 2);
+    /// assert_eq!(l.points().len(), 12);
+    /// ```
+    #[must_use]
+    pub fn new(xs: &[f64], ys: &[f64], zs: &[f64]) -> Option<Self> {
+        let ok = |c: &[f64]| {
+            c.len() >= 2 && c.windows(2).all(|w| w[0] < w[1]) && c.iter().all(|x| x.is_finite())
+        };
+        if !(ok(xs) && ok(ys) && ok(zs)) {
+            return None;
+        }
+        let dims = [xs.len(), ys.len(), zs.len()];
+        let id = |i: usize, j: usize, k: usize| ((i * dims[1] + j) * dims[2] + k) as u32;
+        let mut points = Vec::with_capacity(dims[0] * dims[1] * dims[2]);
+        for &x in xs {
+            for &y in ys {
+                for &z in zs {
+                    points.push(DVec3::new(x, y, z));
+                }
+            }
+        }
+        let mut cells = Vec::new();
+        for i in 0..dims[0] - 1 {
+            for j in 0..dims[1] - 1 {
+                for k in 0..dims[2] - 1 {
+                    cells.push([
+                        id(i, j, k),
+                        id(i + 1, j, k),
+                        id(i + 1, j + 1, k),
+                        id(i, j + 1, k),
+                        id(i, j, k + 1),
+                        id(i + 1, j, k + 1),
+                        id(i + 1, j + 1, k + 1),
+                        id(i, j + 1, k + 1),
+                    ]);
+                }
+            }
+        }
+        Some(Self {
+            dims,
+            points,
+            cells,
+        })
+    }
+
+    /// Number of vertices along x, y, z.
+    #[must_use]
+    pub fn dims(&self) -> [usize; 3] {
+        self.dims
+    }
+
+    /// Vertex ids of each box, VTK hexahedron order.
+    #[must_use]
+    pub fn cells(&self) -> &[[u32; 8]] {
+        &self.cells
+    }
+
+    /// The cell index of box `(i, j, k)`.
+    #[must_use]
+    pub fn cell_index(&self, i: usize, j: usize, k: usize) -> usize {
+        (i * (self.dims[1] - 1) + j) * (self.dims[2] - 1) + k
+    }
+}
+
+impl ConvexCells for BoxLattice {
+    fn num_cells(&self) -> usize {
+        self.cells.len()
+    }
+    fn points(&self) -> &[DVec3] {
+        &self.points
+    }
+    fn cell_vertices(&self, cell: usize) -> &[u32] {
+        &self.cells[cell]
+    }
+    fn cell_faces(&self, _cell: usize) -> &'static [&'static [usize]] {
+        HEX_FACES
+    }
+    fn cell_field(&self, cell: usize, values: &[f64]) -> CellField {
+        let c = self.cells[cell];
+        CellField::Trilinear {
+            lo: self.points[c[0] as usize],
+            hi: self.points[c[6] as usize],
+            values: c.map(|v| values[v as usize]),
+        }
+    }
+}
+
+/// The outward plane of a face: inside is `normal·x ≤ offset`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FacePlane {
+    /// Outward normal (not normalized).
+    pub normal: DVec3,
+    /// Plane offset.
+    pub offset: f64,
+    /// Whether the canonical orientation is the outward one.
+    pub canonical_outward: bool,
+}
+
+/// The outward plane of the face with global vertex ids `ids` (outward order), computed in
+/// the canonical order so that a shared face gives bitwise-opposite planes in its two cells.
+#[must_use]
+pub fn face_plane(points: &[DVec3], ids: &[u32]) -> FacePlane {
+    let k = ids.len();
+    let start = (0..k).min_by_key(|&i| ids[i]).unwrap_or(0);
+    let next = ids[(start + 1) % k];
+    let prev = ids[(start + k - 1) % k];
+    // Walk towards the smaller neighbour; the walk is the outward order iff next < prev.
+    let forward = next < prev;
+    let at = |s: usize| {
+        let idx = if forward {
+            (start + s) % k
+        } else {
+            (start + k - s) % k
+        };
+        points[ids[idx] as usize]
+    };
+    let (n, off) = if k == 3 {
+        plane_through(at(0), at(1), at(2))
+    } else {
+        let poly: Vec<DVec3> = (0..k).map(at).collect();
+        let n = polygon_normal(&poly);
+        (n, n.dot(poly[0]))
+    };
+    if forward {
+        FacePlane {
+            normal: n,
+            offset: off,
+            canonical_outward: true,
+        }
+    } else {
+        FacePlane {
+            normal: -n,
+            offset: -off,
+            canonical_outward: false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shared_face_planes_are_bitwise_opposite() {
+        let pts = vec![
+            DVec3::new(0.1, 0.2, 0.3),
+            DVec3::new(1.3, 0.1, 0.2),
+            DVec3::new(0.2, 1.7, 0.1),
+            DVec3::new(0.4, 0.3, 1.9),
+            DVec3::new(0.9, 0.8, -1.1),
+        ];
+        // The face (1, 2, 3) seen from both sides, in several rotations.
+        let a = face_plane(&pts, &[1, 2, 3]);
+        for ids in [[3u32, 2, 1], [2, 1, 3], [1, 3, 2]] {
+            let b = face_plane(&pts, &ids);
+            assert_eq!(a.normal, -b.normal);
+            assert_eq!(a.offset, -b.offset);
+            assert_ne!(a.canonical_outward, b.canonical_outward);
+        }
+        let quad = [DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y];
+        let q1 = face_plane(&quad, &[0, 1, 2, 3]);
+        let q2 = face_plane(&quad, &[2, 1, 0, 3]);
+        assert_eq!(q1.normal, -q2.normal);
+        assert!(q1.normal.z > 0.0);
+    }
+
+    #[test]
+    fn box_faces_point_outward_and_field_is_trilinear() {
+        let l = BoxLattice::new(&[0.0, 2.0], &[0.0, 1.0], &[0.0, 3.0]).unwrap();
+        let verts = l.cell_vertices(0);
+        let centre = DVec3::new(1.0, 0.5, 1.5);
+        for f in l.cell_faces(0) {
+            let ids: Vec<u32> = f.iter().map(|&s| verts[s]).collect();
+            let p = face_plane(l.points(), &ids);
+            assert!(p.normal.dot(centre) < p.offset);
+        }
+        let values: Vec<f64> = l
+            .points()
+            .iter()
+            .map(|p| p.x + 2.0 * p.y - p.z + 0.5 * p.x * p.y)
+            .collect();
+        let fld = l.cell_field(0, &values);
+        let x = DVec3::new(0.3, 0.7, 2.0);
+        assert!((fld.eval(x) - (x.x + 2.0 * x.y - x.z + 0.5 * x.x * x.y)).abs() < 1e-14);
+    }
+}

@@ -1,0 +1,377 @@
+//! One frame: validation, projection and culling, binning into tiles, and the parallel tile
+//! loop.
+//!
+//! The frame is split into square screen tiles. A cheap pass over the cells in visibility
+//! order (parallel, order-preserving) drops cells whose value range is transparent under the
+//! transfer function or that fall outside the view, and computes each remaining cell's
+//! screen bounds; a sequential pass files the cell ids into the tiles they overlap, keeping
+//! the visibility order. Tiles are then rendered independently with `rayon`: each owns its
+//! pixels and scratch buffers, so there are no locks, and every pixel's arithmetic is the
+//! same whatever the thread count, so the image is bit-identical at 1 and N threads.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+use tetcloud_geom::DVec3;
+use thiserror::Error;
+
+use crate::camera::Camera;
+use crate::cells::ConvexCells;
+use crate::composite::{Compositing, TileBuffer};
+use crate::integrate::integrate_segment;
+use crate::output::Image;
+use crate::raster::{scan_cell, screen_bounds, CellSetup, PixelRect, SetupError, View, MAX_FACES};
+use crate::transfer::TransferFunction;
+
+/// Options of a frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Compositing direction.
+    pub compositing: Compositing,
+    /// Front-to-back early termination: a pixel stops once `T_acc` is below this in every
+    /// channel. `0` disables it.
+    pub termination: f64,
+    /// Tile edge in pixels.
+    pub tile_size: u32,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            compositing: Compositing::FrontToBack,
+            termination: 1e-4,
+            tile_size: 32,
+        }
+    }
+}
+
+/// Counters and phase times of a frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RenderStats {
+    /// Cells in the visibility order.
+    pub cells: usize,
+    /// Cells dropped as transparent (their value range sees `ρ = 0`).
+    pub culled_transparent: usize,
+    /// Cells dropped as outside the view.
+    pub culled_outside: usize,
+    /// Cell–tile pairs rasterized.
+    pub cell_tiles: usize,
+    /// Pixel–cell pairs integrated.
+    pub fragments: u64,
+    /// Seconds spent validating, projecting, culling and binning.
+    pub setup_seconds: f64,
+    /// Seconds spent rasterizing, integrating and compositing the tiles.
+    pub tiles_seconds: f64,
+}
+
+/// Invalid input to [`render`].
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum RenderError {
+    /// The value array does not match the points.
+    #[error("{values} values given for {points} points")]
+    ValueCount {
+        /// Values given.
+        values: usize,
+        /// Points in the mesh.
+        points: usize,
+    },
+    /// A vertex value or position is NaN or infinite.
+    #[error("vertex {vertex} has a non-finite {what}")]
+    NotFinite {
+        /// Vertex id.
+        vertex: usize,
+        /// `value` or `position`.
+        what: &'static str,
+    },
+    /// The order names a cell that does not exist.
+    #[error("visibility order entry {position} is cell {cell}, but the mesh has {cells} cells")]
+    BadCell {
+        /// Index in the order.
+        position: usize,
+        /// The id found.
+        cell: u32,
+        /// Number of cells.
+        cells: usize,
+    },
+    /// The order names a cell twice.
+    #[error("visibility order lists cell {cell} twice")]
+    DuplicateCell {
+        /// The id.
+        cell: u32,
+    },
+    /// A cell has more faces than the rasterizer supports.
+    #[error("cell {cell} has {faces} faces; at most {max} are supported")]
+    TooManyFaces {
+        /// The cell.
+        cell: usize,
+        /// Its face count.
+        faces: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// A tile size of zero.
+    #[error("tile size must be positive")]
+    ZeroTile,
+}
+
+/// Receives progress from the tile loop (called from worker threads).
+pub trait Progress: Sync {
+    /// `done` of `total` tiles are finished.
+    fn tiles_done(&self, done: usize, total: usize);
+}
+
+/// A rendered frame.
+#[derive(Clone, Debug)]
+pub struct Rendered {
+    /// The image.
+    pub image: Image,
+    /// Counters and times.
+    pub stats: RenderStats,
+}
+
+/// Renders the cloud of `values` on `mesh`, compositing the cells of `order` (front-to-back
+/// cell ids; cells not listed are not drawn).
+///
+/// ```
+/// use tetcloud_geom::{DVec3, TetMesh, NO_NEIGHBOR};
+/// use tetcloud_render::*;
+/// let mesh = TetMesh {
+///     points: vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
+///     tets: vec![[0, 1, 2, 3]],
+///     neighbors: vec![[NO_NEIGHBOR; 4]],
+/// };
+/// let cam = Camera::new(DVec3::new(2.0, 2.0, 2.0), DVec3::splat(0.25), DVec3::Z,
+///     Projection::Perspective { fov_y_degrees: 40.0 }, 32, 32).unwrap();
+/// let tf = TransferFunction::new(vec![Band::new([0.0, 2.0], [1.0; 3], [1.0, 1.0])], 3.0,
+///     ColorMode::Constant).unwrap();
+/// let out = render(&mesh, &[1.0; 4], &[0], &cam, &tf, &RenderOptions::default()).unwrap();
+/// assert!(out.image.alpha(16, 16) > 0.0);
+/// ```
+pub fn render<M: ConvexCells + ?Sized>(
+    mesh: &M,
+    values: &[f64],
+    order: &[u32],
+    camera: &Camera,
+    tf: &TransferFunction,
+    options: &RenderOptions,
+) -> Result<Rendered, RenderError> {
+    render_with_progress(mesh, values, order, camera, tf, options, None)
+}
+
+/// [`render`] reporting tile progress.
+pub fn render_with_progress<M: ConvexCells + ?Sized>(
+    mesh: &M,
+    values: &[f64],
+    order: &[u32],
+    camera: &Camera,
+    tf: &TransferFunction,
+    options: &RenderOptions,
+    progress: Option<&dyn Progress>,
+) -> Result<Rendered, RenderError> {
+    let start = Instant::now();
+    let points = mesh.points();
+    validate(mesh, values, order, options)?;
+    let (width, height) = (camera.width(), camera.height());
+    let view = View::new(camera);
+    let cam: Vec<DVec3> = points
+        .par_iter()
+        .map(|&p| camera.world_to_camera(p))
+        .collect();
+
+    // Cull and bound, in order.
+    #[derive(Clone, Copy)]
+    enum Fate {
+        Transparent,
+        Outside,
+        Drawn(u32, PixelRect),
+    }
+    let fates: Vec<Fate> = order
+        .par_iter()
+        .map(|&c| {
+            let verts = mesh.cell_vertices(c as usize);
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for &v in verts {
+                lo = lo.min(values[v as usize]);
+                hi = hi.max(values[v as usize]);
+            }
+            if tf.is_transparent_on(lo, hi) {
+                return Fate::Transparent;
+            }
+            let mut cc = [DVec3::ZERO; 64];
+            let n = verts.len().min(64);
+            for (dst, &v) in cc.iter_mut().zip(verts) {
+                *dst = cam[v as usize];
+            }
+            match screen_bounds(camera, &cc[..n]) {
+                Some(r) => Fate::Drawn(c, r),
+                None => Fate::Outside,
+            }
+        })
+        .collect();
+    let mut stats = RenderStats {
+        cells: order.len(),
+        ..RenderStats::default()
+    };
+
+    // Bin into tiles, keeping the order.
+    let ts = options.tile_size;
+    let (tx, ty) = (width.div_ceil(ts), height.div_ceil(ts));
+    let mut bins: Vec<Vec<(u32, PixelRect)>> = vec![Vec::new(); (tx * ty) as usize];
+    for f in &fates {
+        match *f {
+            Fate::Transparent => stats.culled_transparent += 1,
+            Fate::Outside => stats.culled_outside += 1,
+            Fate::Drawn(c, r) => {
+                for by in r.y0 / ts..=(r.y1 - 1) / ts {
+                    for bx in r.x0 / ts..=(r.x1 - 1) / ts {
+                        bins[(by * tx + bx) as usize].push((c, r));
+                    }
+                }
+            }
+        }
+    }
+    drop(fates);
+    stats.cell_tiles = bins.iter().map(Vec::len).sum();
+    stats.setup_seconds = start.elapsed().as_secs_f64();
+
+    let tiles_start = Instant::now();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let total = bins.len();
+    let results: Vec<(TileBuffer, u64)> = bins
+        .par_iter()
+        .enumerate()
+        .map(|(t, cells)| {
+            let t = t as u32;
+            let rect = PixelRect {
+                x0: (t % tx) * ts,
+                y0: (t / tx) * ts,
+                x1: ((t % tx + 1) * ts).min(width),
+                y1: ((t / tx + 1) * ts).min(height),
+            };
+            let out = render_tile(mesh, values, cells, &view, tf, options, rect);
+            if let Some(p) = progress {
+                let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                p.tiles_done(d, total);
+            }
+            out
+        })
+        .collect();
+
+    let mut image = Image::new(width, height);
+    for (t, (buf, frags)) in results.into_iter().enumerate() {
+        stats.fragments += frags;
+        let t = t as u32;
+        let (x0, y0) = ((t % tx) * ts, (t / tx) * ts);
+        let w = (ts).min(width - x0);
+        for (k, (c, tr)) in buf.color.iter().zip(&buf.trans).enumerate() {
+            let (x, y) = (x0 + k as u32 % w, y0 + k as u32 / w);
+            image.set(x, y, *c, *tr);
+        }
+    }
+    stats.tiles_seconds = tiles_start.elapsed().as_secs_f64();
+    Ok(Rendered { image, stats })
+}
+
+fn validate<M: ConvexCells + ?Sized>(
+    mesh: &M,
+    values: &[f64],
+    order: &[u32],
+    options: &RenderOptions,
+) -> Result<(), RenderError> {
+    let points = mesh.points();
+    if options.tile_size == 0 {
+        return Err(RenderError::ZeroTile);
+    }
+    if values.len() != points.len() {
+        return Err(RenderError::ValueCount {
+            values: values.len(),
+            points: points.len(),
+        });
+    }
+    if let Some(v) = values.iter().position(|x| !x.is_finite()) {
+        return Err(RenderError::NotFinite {
+            vertex: v,
+            what: "value",
+        });
+    }
+    if let Some(v) = points.iter().position(|p| !p.is_finite()) {
+        return Err(RenderError::NotFinite {
+            vertex: v,
+            what: "position",
+        });
+    }
+    let n = mesh.num_cells();
+    let mut seen = vec![false; n];
+    for (position, &cell) in order.iter().enumerate() {
+        let c = cell as usize;
+        if c >= n {
+            return Err(RenderError::BadCell {
+                position,
+                cell,
+                cells: n,
+            });
+        }
+        if std::mem::replace(&mut seen[c], true) {
+            return Err(RenderError::DuplicateCell { cell });
+        }
+        let faces = mesh.cell_faces(c).len();
+        if faces > MAX_FACES {
+            return Err(RenderError::TooManyFaces {
+                cell: c,
+                faces,
+                max: MAX_FACES,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Renders one tile: its cells in order, each scan converted inside the tile.
+fn render_tile<M: ConvexCells + ?Sized>(
+    mesh: &M,
+    values: &[f64],
+    cells: &[(u32, PixelRect)],
+    view: &View,
+    tf: &TransferFunction,
+    options: &RenderOptions,
+    tile: PixelRect,
+) -> (TileBuffer, u64) {
+    let tw = (tile.x1 - tile.x0) as usize;
+    let mut buf = TileBuffer::new(tw * (tile.y1 - tile.y0) as usize);
+    let mode = options.compositing;
+    let thr = match mode {
+        Compositing::FrontToBack => options.termination,
+        Compositing::BackToFront => 0.0,
+    };
+    let mut frags = 0u64;
+    let mut one = |buf: &mut TileBuffer, &(c, r): &(u32, PixelRect)| {
+        let Some(rect) = r.intersect(&tile) else {
+            return;
+        };
+        let setup = match CellSetup::new(mesh, values, c as usize, view) {
+            Ok(s) => s,
+            Err(SetupError::TooManyFaces(_)) => return, // rejected by validate()
+        };
+        scan_cell(&setup, view, rect, |i, j, len, f_in, f_out| {
+            let p = (j - tile.y0) as usize * tw + (i - tile.x0) as usize;
+            if thr > 0.0 && !buf.is_live(p, thr) {
+                return;
+            }
+            frags += 1;
+            let seg = integrate_segment(tf, len, f_in, f_out);
+            buf.add(p, &seg, mode, thr);
+        });
+    };
+    match mode {
+        Compositing::FrontToBack => {
+            for cell in cells {
+                if thr > 0.0 && buf.live == 0 {
+                    break;
+                }
+                one(&mut buf, cell);
+            }
+        }
+        Compositing::BackToFront => cells.iter().rev().for_each(|cell| one(&mut buf, cell)),
+    }
+    (buf, frags)
+}

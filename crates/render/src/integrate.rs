@@ -1,0 +1,304 @@
+//! Analytic integration of the density-emitter model along one ray piece (paper §2–§3,
+//! eqs. 2–3; DESIGN.md "Cloud optics").
+//!
+//! On a piece of world length `L` inside one band, with `f` linear from `f_a` to `f_b`, the
+//! density `ρ(f)` is linear along the ray, so the optical depth is exactly the trapezoid
+//! `D_c = s·σ_c·L·(ρ(f_a) + ρ(f_b))/2`, the transmittance is `T_c = exp(−D_c)` and the emitted
+//! light is `I_c = (C_c/σ_c)·(1 − T_c)`. With grey σ a single `expm1` gives both `T` and
+//! `1 − T` for all three channels. Limits are guarded: `L → 0` or `ρ → 0` give `I = 0, T = 1`
+//! exactly (and `1 − T` is computed as `−expm1(−D)`, accurate for tiny `D`), `σ_c = 0` gives
+//! the limit `I_c = C_c·s·L·ρ̄`, and a huge or infinite `D` gives `T = 0, I = C/σ` without NaN.
+
+use crate::slicing::for_each_piece;
+use crate::transfer::{Band, ColorMode, TransferFunction};
+
+/// Light emitted towards the eye by a ray piece and the piece's transmittance, per channel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    /// `I`: linear RGB light leaving the front of the piece.
+    pub emitted: [f64; 3],
+    /// `T`: the fraction of light from behind that passes through.
+    pub transmittance: [f64; 3],
+}
+
+impl Segment {
+    /// An empty piece: no light, full transmittance.
+    pub const EMPTY: Segment = Segment {
+        emitted: [0.0; 3],
+        transmittance: [1.0; 3],
+    };
+
+    /// This piece followed (further from the eye) by `behind`: front-to-back `over`.
+    #[must_use]
+    #[inline]
+    pub fn then(self, behind: Segment) -> Segment {
+        Segment {
+            emitted: std::array::from_fn(|c| {
+                self.emitted[c] + self.transmittance[c] * behind.emitted[c]
+            }),
+            transmittance: std::array::from_fn(|c| self.transmittance[c] * behind.transmittance[c]),
+        }
+    }
+}
+
+/// Integrates one piece that lies in `band`: world length `length`, `f` from `f_a` to `f_b`.
+///
+/// ```
+/// use tetcloud_render::{integrate_band, Band, ColorMode};
+/// // A constant slab: T = exp(−s·ρ·d).
+/// let band = Band::new([0.0, 1.0], [1.0, 1.0, 1.0], [2.0, 2.0]);
+/// let seg = integrate_band(&band, 0.5, ColorMode::Constant, 3.0, 0.2, 0.7);
+/// assert!((seg.transmittance[0] - (-3.0f64).exp()).abs() < 1e-15);
+/// assert!((seg.emitted[1] - (1.0 - (-3.0f64).exp())).abs() < 1e-15);
+/// ```
+#[must_use]
+pub fn integrate_band(
+    band: &Band,
+    density_scale: f64,
+    mode: ColorMode,
+    length: f64,
+    f_a: f64,
+    f_b: f64,
+) -> Segment {
+    let rho_mean = 0.5 * (band.density_at(f_a) + band.density_at(f_b));
+    // Optical depth for σ = 1; `!(x > 0)` also catches NaN from a degenerate piece.
+    let depth = density_scale * length * rho_mean.max(0.0);
+    if !(depth > 0.0) {
+        return Segment::EMPTY;
+    }
+    let color = match mode {
+        ColorMode::Constant => band.color,
+        ColorMode::Mixture => band.color_at(0.5 * (f_a + f_b)),
+    };
+    match band.sigma {
+        Some(s) if !(s[0] == s[1] && s[1] == s[2]) => {
+            let mut seg = Segment::EMPTY;
+            for c in 0..3 {
+                let (i, t) = emit(color[c], s[c], depth);
+                seg.emitted[c] = i;
+                seg.transmittance[c] = t;
+            }
+            seg
+        }
+        grey => {
+            let sigma = grey.map_or(1.0, |s| s[0]);
+            if sigma == 0.0 {
+                return Segment {
+                    emitted: color.map(|c| c * depth),
+                    transmittance: [1.0; 3],
+                };
+            }
+            // One transcendental call for all three channels.
+            let em1 = (-sigma * depth).exp_m1(); // T − 1
+            let k = -em1 / sigma;
+            Segment {
+                emitted: color.map(|c| c * k),
+                transmittance: [1.0 + em1; 3],
+            }
+        }
+    }
+}
+
+/// `(I, T)` of one channel with colour `c`, extinction `sigma`, σ-free optical depth `depth`.
+#[inline]
+fn emit(c: f64, sigma: f64, depth: f64) -> (f64, f64) {
+    if sigma == 0.0 {
+        return (c * depth, 1.0);
+    }
+    let em1 = (-sigma * depth).exp_m1();
+    (-em1 * c / sigma, 1.0 + em1)
+}
+
+/// Integrates a ray segment of world length `length` on which `f` runs linearly from `f_in`
+/// (entry, nearer the eye) to `f_out`, splitting it where `f` crosses band boundaries and
+/// combining the pieces front to back.
+///
+/// ```
+/// use tetcloud_render::{integrate_segment, Band, ColorMode, TransferFunction};
+/// let tf = TransferFunction::new(
+///     vec![Band::new([0.0, 0.5], [1.0, 0.0, 0.0], [1.0, 1.0]),
+///          Band::new([0.5, 1.0], [0.0, 0.0, 1.0], [1.0, 1.0])],
+///     1.0, ColorMode::Constant,
+/// ).unwrap();
+/// let seg = integrate_segment(&tf, 2.0, 0.0, 1.0); // one unit in each band
+/// let t1 = (-1.0f64).exp();
+/// assert!((seg.emitted[0] - (1.0 - t1)).abs() < 1e-15);
+/// assert!((seg.emitted[2] - t1 * (1.0 - t1)).abs() < 1e-15);
+/// ```
+#[must_use]
+pub fn integrate_segment(tf: &TransferFunction, length: f64, f_in: f64, f_out: f64) -> Segment {
+    let mut acc = Segment::EMPTY;
+    for_each_piece(tf, length, f_in, f_out, |band, len, fa, fb| {
+        let seg = integrate_band(
+            &tf.bands()[band],
+            tf.density_scale(),
+            tf.mode(),
+            len,
+            fa,
+            fb,
+        );
+        acc = acc.then(seg);
+    });
+    acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Classical RK4 on the ODE `dτ/dt = s·σ·ρ(t)`, `dI/dt = C·s·ρ(t)·exp(−τ)`, where `ρ` is
+    /// evaluated through the band's own density function at `f(t)`.
+    fn rk4(band: &Band, s: f64, len: f64, fa: f64, fb: f64, sigma: f64, c: f64) -> (f64, f64) {
+        let n = 20_000;
+        let h = len / f64::from(n);
+        let rho = |t: f64| band.density_at(fa + (fb - fa) * t / len);
+        let deriv = |t: f64, tau: f64| (s * sigma * rho(t), c * s * rho(t) * (-tau).exp());
+        let (mut tau, mut i) = (0.0f64, 0.0f64);
+        for k in 0..n {
+            let t = f64::from(k) * h;
+            let k1 = deriv(t, tau);
+            let k2 = deriv(t + h / 2.0, tau + h / 2.0 * k1.0);
+            let k3 = deriv(t + h / 2.0, tau + h / 2.0 * k2.0);
+            let k4 = deriv(t + h, tau + h * k3.0);
+            tau += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+            i += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        }
+        (i, (-tau).exp())
+    }
+
+    #[test]
+    fn matches_quadrature_grey_and_coloured_sigma() {
+        let mut band = Band::new([0.1, 0.9], [0.9, 0.5, 0.2], [0.3, 2.5]);
+        for sigma in [
+            None,
+            Some([1.0, 0.5, 2.0]),
+            Some([0.7; 3]),
+            Some([0.0, 1.0, 3.0]),
+        ] {
+            band.sigma = sigma;
+            for (len, fa, fb) in [
+                (1.3, 0.15, 0.85),
+                (0.2, 0.8, 0.3),
+                (4.0, 0.5, 0.5),
+                (1e-7, 0.2, 0.3),
+            ] {
+                let seg = integrate_band(&band, 1.7, ColorMode::Constant, len, fa, fb);
+                for c in 0..3 {
+                    let sg = sigma.map_or(1.0, |s| s[c]);
+                    let (i, t) = rk4(&band, 1.7, len, fa, fb, sg, band.color[c]);
+                    assert!(
+                        (seg.emitted[c] - i).abs() < 1e-9,
+                        "{sigma:?} {len} I {} vs {i}",
+                        seg.emitted[c]
+                    );
+                    assert!((seg.transmittance[c] - t).abs() < 1e-9, "T");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn constant_slab_is_exact() {
+        let band = Band::new([0.0, 1.0], [1.0; 3], [0.8, 0.8]);
+        for d in [1e-12, 1e-3, 0.5, 3.0, 40.0] {
+            let seg = integrate_band(&band, 2.5, ColorMode::Constant, d, 0.3, 0.6);
+            let want = 1.0 - (-2.5f64 * 0.8 * d).exp();
+            assert!(
+                (seg.emitted[0] - want).abs() <= 1e-15 * want.max(1.0),
+                "{d}"
+            );
+            assert!((1.0 - seg.transmittance[0] - want).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn limits_are_guarded() {
+        let mut band = Band::new([0.0, 1.0], [1.0, 2.0, 3.0], [0.0, 0.0]);
+        assert_eq!(
+            integrate_band(&band, 1.0, ColorMode::Constant, 5.0, 0.1, 0.9),
+            Segment::EMPTY
+        );
+        band.density = [1.0, 1.0];
+        assert_eq!(
+            integrate_band(&band, 1.0, ColorMode::Constant, 0.0, 0.1, 0.9),
+            Segment::EMPTY
+        );
+        for sigma in [None, Some([1.0, 2.0, 0.5])] {
+            band.sigma = sigma;
+            let seg = integrate_band(&band, 1.0, ColorMode::Constant, f64::INFINITY, 0.1, 0.9);
+            assert_eq!(seg.transmittance, [0.0; 3]);
+            for c in 0..3 {
+                let sg = sigma.map_or(1.0, |s| s[c]);
+                assert!((seg.emitted[c] - band.color[c] / sg).abs() < 1e-15);
+            }
+            let seg = integrate_band(&band, 1.0, ColorMode::Constant, 1e300, 0.1, 0.9);
+            assert!(seg.emitted.iter().all(|x| x.is_finite()));
+        }
+        // NaN length (a degenerate piece) is dropped, not propagated.
+        assert_eq!(
+            integrate_band(&band, 1.0, ColorMode::Constant, f64::NAN, 0.1, 0.9),
+            Segment::EMPTY
+        );
+    }
+
+    #[test]
+    fn split_segment_matches_piecewise_quadrature() {
+        // Three bands with density jumps and a gap; f from 1.2 down to -0.1 crosses all.
+        let mut b2 = Band::new([0.7, 1.1], [0.1, 0.9, 0.4], [2.0, 0.5]);
+        b2.sigma = Some([0.5, 1.0, 1.5]);
+        let tf = TransferFunction::new(
+            vec![
+                Band::new([0.0, 0.3], [1.0, 0.2, 0.1], [0.0, 1.0]),
+                Band::new([0.3, 0.6], [0.3, 0.3, 1.0], [3.0, 0.2]),
+                b2,
+            ],
+            1.3,
+            ColorMode::Constant,
+        )
+        .unwrap();
+        let (len, f_in, f_out) = (2.5, 1.2, -0.1);
+        let seg = integrate_segment(&tf, len, f_in, f_out);
+        // Brute force: locate band changes along t by bisection on band_index, then RK4 on
+        // each smooth stretch, composited front to back.
+        let f = |t: f64| f_in + (f_out - f_in) * t / len;
+        let mut cuts = vec![0.0];
+        let n = 1000;
+        for k in 0..n {
+            let (mut a, mut b) = (
+                len * f64::from(k) / f64::from(n),
+                len * f64::from(k + 1) / f64::from(n),
+            );
+            if tf.band_index(f(a)) != tf.band_index(f(b)) {
+                for _ in 0..200 {
+                    let m = 0.5 * (a + b);
+                    if tf.band_index(f(m)) == tf.band_index(f(a)) {
+                        a = m
+                    } else {
+                        b = m
+                    }
+                }
+                cuts.push(b);
+            }
+        }
+        cuts.push(len);
+        for c in 0..3 {
+            let (mut i_acc, mut t_acc) = (0.0, 1.0);
+            for w in cuts.windows(2) {
+                let mid = f(0.5 * (w[0] + w[1]));
+                if let Some(k) = tf.band_index(mid) {
+                    let band = &tf.bands()[k];
+                    let sg = band.sigma.map_or(1.0, |s| s[c]);
+                    let (i, t) = rk4(band, 1.3, w[1] - w[0], f(w[0]), f(w[1]), sg, band.color[c]);
+                    i_acc += t_acc * i;
+                    t_acc *= t;
+                }
+            }
+            assert!(
+                (seg.emitted[c] - i_acc).abs() < 1e-9,
+                "{c}: {} vs {i_acc}",
+                seg.emitted[c]
+            );
+            assert!((seg.transmittance[c] - t_acc).abs() < 1e-9);
+        }
+    }
+}

@@ -1,0 +1,237 @@
+//! The rendered image and its encodings (DESIGN.md "Outputs").
+//!
+//! [`Image`] keeps, per pixel, the linear premultiplied colour of the volume alone and the
+//! accumulated transmittance `T_acc` per channel. EXR gets linear `R, G, B` and
+//! `A = 1 − mean(T_acc)` as 32-bit floats; PNG gets the colour composited over a
+//! [`Background`] (`color + T_acc ⊙ background`, per channel), sRGB-encoded to 8 bits.
+//! The encoders return bytes; the caller writes them through a temporary file and a rename
+//! (`tetcloud_io::atomic_write`), so no half-written file is ever left.
+
+use std::io::Cursor;
+
+use thiserror::Error;
+
+/// An image could not be encoded.
+#[derive(Debug, Error)]
+pub enum OutputError {
+    /// The EXR encoder failed.
+    #[error("EXR encoding failed: {0}")]
+    Exr(#[from] exr::error::Error),
+    /// The PNG encoder failed.
+    #[error("PNG encoding failed: {0}")]
+    Png(#[from] image::ImageError),
+}
+
+/// What the PNG shows behind the cloud.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Background {
+    /// A uniform linear-RGB colour.
+    Color([f64; 3]),
+    /// A grey checkerboard of `size`-pixel squares.
+    Checker {
+        /// Square edge in pixels (≥ 1).
+        size: u32,
+    },
+}
+
+impl Default for Background {
+    fn default() -> Self {
+        Background::Color([0.0; 3])
+    }
+}
+
+impl Background {
+    /// Linear colour behind pixel `(i, j)`.
+    #[must_use]
+    pub fn at(&self, i: u32, j: u32) -> [f64; 3] {
+        match *self {
+            Background::Color(c) => c,
+            Background::Checker { size } => {
+                let s = size.max(1);
+                let light = (i / s + j / s) % 2 == 0;
+                // sRGB 0.8 and 0.55.
+                [if light { 0.604 } else { 0.263 }; 3]
+            }
+        }
+    }
+}
+
+/// Linear → sRGB transfer, `x` in `[0, 1]`.
+#[must_use]
+pub fn srgb_encode(x: f64) -> f64 {
+    let x = x.clamp(0.0, 1.0);
+    if x <= 0.003_130_8 {
+        12.92 * x
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// A rendered frame: premultiplied linear colour and accumulated transmittance per pixel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    width: u32,
+    height: u32,
+    color: Vec<[f64; 3]>,
+    trans: Vec<[f64; 3]>,
+}
+
+impl Image {
+    /// An empty (fully transparent) image.
+    #[must_use]
+    pub fn new(width: u32, height: u32) -> Self {
+        let n = width as usize * height as usize;
+        Self {
+            width,
+            height,
+            color: vec![[0.0; 3]; n],
+            trans: vec![[1.0; 3]; n],
+        }
+    }
+
+    /// Width in pixels.
+    #[must_use]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+    /// Height in pixels.
+    #[must_use]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    #[inline]
+    fn idx(&self, i: u32, j: u32) -> usize {
+        j as usize * self.width as usize + i as usize
+    }
+
+    pub(crate) fn set(&mut self, i: u32, j: u32, color: [f64; 3], trans: [f64; 3]) {
+        let k = self.idx(i, j);
+        self.color[k] = color;
+        self.trans[k] = trans;
+    }
+
+    /// Premultiplied linear colour of pixel `(i, j)`.
+    #[must_use]
+    pub fn color(&self, i: u32, j: u32) -> [f64; 3] {
+        self.color[self.idx(i, j)]
+    }
+
+    /// Accumulated transmittance `T_acc` of pixel `(i, j)`.
+    #[must_use]
+    pub fn transmittance(&self, i: u32, j: u32) -> [f64; 3] {
+        self.trans[self.idx(i, j)]
+    }
+
+    /// `A = 1 − mean(T_acc)`.
+    #[must_use]
+    pub fn alpha(&self, i: u32, j: u32) -> f64 {
+        let t = self.transmittance(i, j);
+        1.0 - (t[0] + t[1] + t[2]) / 3.0
+    }
+
+    /// Premultiplied `[R, G, B, A]` as stored in the EXR.
+    #[must_use]
+    pub fn rgba(&self, i: u32, j: u32) -> [f32; 4] {
+        let c = self.color(i, j);
+        [
+            c[0] as f32,
+            c[1] as f32,
+            c[2] as f32,
+            self.alpha(i, j) as f32,
+        ]
+    }
+
+    /// Linear colour composited over the background.
+    #[must_use]
+    pub fn over(&self, i: u32, j: u32, bg: &Background) -> [f64; 3] {
+        let (c, t, b) = (self.color(i, j), self.transmittance(i, j), bg.at(i, j));
+        std::array::from_fn(|k| c[k] + t[k] * b[k])
+    }
+
+    /// sRGB 8-bit pixels composited over the background, row-major RGB.
+    #[must_use]
+    pub fn to_srgb8(&self, bg: &Background) -> Vec<u8> {
+        let mut out = Vec::with_capacity(self.color.len() * 3);
+        for j in 0..self.height {
+            for i in 0..self.width {
+                for x in self.over(i, j, bg) {
+                    out.push((srgb_encode(x) * 255.0).round() as u8);
+                }
+            }
+        }
+        out
+    }
+
+    /// The image as an EXR file (linear premultiplied RGBA, f32).
+    pub fn to_exr_bytes(&self) -> Result<Vec<u8>, OutputError> {
+        use exr::prelude::{Image as ExrImage, SpecificChannels, Vec2, WritableImage};
+        let channels = SpecificChannels::rgba(|Vec2(x, y): Vec2<usize>| {
+            let p = self.rgba(x as u32, y as u32);
+            (p[0], p[1], p[2], p[3])
+        });
+        let img = ExrImage::from_channels((self.width as usize, self.height as usize), channels);
+        let mut buf = Cursor::new(Vec::new());
+        img.write().to_buffered(&mut buf)?;
+        Ok(buf.into_inner())
+    }
+
+    /// The image composited over `bg` as an sRGB PNG file.
+    pub fn to_png_bytes(&self, bg: &Background) -> Result<Vec<u8>, OutputError> {
+        let mut buf = Cursor::new(Vec::new());
+        image::write_buffer_with_format(
+            &mut buf,
+            &self.to_srgb8(bg),
+            self.width,
+            self.height,
+            image::ExtendedColorType::Rgb8,
+            image::ImageFormat::Png,
+        )?;
+        Ok(buf.into_inner())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exr_round_trip() {
+        use exr::prelude::*;
+        let mut img = super::Image::new(3, 2);
+        img.set(1, 1, [0.25, 0.5, 0.125], [0.5, 0.25, 1.0]);
+        let bytes = img.to_exr_bytes().unwrap();
+        let read = read()
+            .no_deep_data()
+            .largest_resolution_level()
+            .rgba_channels(
+                |res, _| vec![[0f32; 4]; res.width() * res.height()],
+                |px: &mut Vec<[f32; 4]>, pos, (r, g, b, a): (f32, f32, f32, f32)| {
+                    px[pos.y() * 3 + pos.x()] = [r, g, b, a];
+                },
+            )
+            .first_valid_layer()
+            .all_attributes()
+            .from_buffered(std::io::Cursor::new(bytes))
+            .unwrap();
+        let px = &read.layer_data.channel_data.pixels;
+        assert_eq!(px[4], img.rgba(1, 1));
+        assert!((px[4][3] - 0.416_666_7).abs() < 1e-6);
+        assert_eq!(px[0], [0.0, 0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn png_composites_over_background() {
+        let mut img = Image::new(2, 1);
+        img.set(0, 0, [0.5, 0.0, 0.0], [0.5, 1.0, 1.0]);
+        let bg = Background::Color([1.0, 0.0, 1.0]);
+        let rgb = img.to_srgb8(&bg);
+        assert_eq!(&rgb[..3], &[255, 0, 255]);
+        assert_eq!(&rgb[3..], &[255, 0, 255]);
+        assert!(img
+            .to_png_bytes(&Background::Checker { size: 4 })
+            .unwrap()
+            .starts_with(b"\x89PNG"));
+        assert!((srgb_encode(0.5) - 0.735_356_983).abs() < 1e-6);
+    }
+}

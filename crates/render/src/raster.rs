@@ -1,0 +1,445 @@
+//! Scan conversion of convex cells (paper §4).
+//!
+//! The paper scan converts the front-facing and the back-facing networks of a polyhedron's
+//! faces in screen space, where (after the perspective transform) planes stay planes, so depth
+//! is interpolated linearly across each face. For a convex cell the front network's depth at a
+//! pixel is the *farthest* of the front-face planes along that pixel's ray and the back
+//! network's depth is the *nearest* back-face plane, so the rasterizer evaluates every face
+//! plane at every pixel of the cell's screen bounds instead of walking edge lists. Each plane
+//! is one affine function of the pixel indices:
+//!
+//! * **perspective**: rays share the eye as origin; a face plane `n·x = c` meets the ray of
+//!   pixel `(i, j)` at `t = k_ij·τ` with `k_ij = |forward + u·right + v·true_up|` and
+//!   `1/τ = w = −D(i, j)/s`, where `s = n·eye − c` is constant per face and
+//!   `D = n·(forward + u·right + v·true_up)` is affine in `(i, j)`. `w` is the screen-space
+//!   `1/z` of the paper's perspective option. Front faces (eye outside, `s > 0`) give the entry
+//!   `w_in = min w`, back faces (`s < 0`) the exit `w_out = max(0, max w)`; the pixel is
+//!   covered iff `w_in > w_out`. A cell containing the eye has no front face and is entered
+//!   at `τ = 0`: it is clipped, not dropped.
+//! * **orthographic**: the ray origin moves with the pixel and `t = −s(i, j)/δ` is affine,
+//!   with `δ = n·forward` constant per face; `t_in = max(0, front t)`, `t_out = min(back t)`.
+//!
+//! World lengths come back as `L = k_ij·(τ_out − τ_in)` (or `t_out − t_in`), and `f` is
+//! interpolated in world space (the accurate option of §4): for a linear field along the ray
+//! `f = f(eye) + τ·G(i, j)` with `G = ∇f·(forward + u·right + v·true_up)` affine.
+//!
+//! **Fill rule.** The plane of a shared face is computed once, canonically, so its two cells
+//! get bitwise-opposite planes ([`crate::cells::face_plane`]) and therefore bit-identical `w`
+//! (or `t`) at every pixel: one cell's exit is exactly the next cell's entry, lengths
+//! telescope, and no ray is lost or counted twice along shared faces and edges. Coverage is a
+//! strict inequality, so a ray that merely touches a cell contributes nothing. A face seen
+//! exactly edge-on from the eye (`s = 0`, or `δ = 0` in orthographic views) becomes a
+//! half-plane test on the screen. A ray lying exactly in such a plane (e.g. along a lattice
+//! edge, or in a lattice plane through the eye) is decided as if its pixel were nudged by
+//! `(+ε, +ε²)` — the top-left rule's symbolic perturbation — so that, around a shared face or
+//! a fan of cells around an edge, exactly one cell owns it.
+
+use tetcloud_geom::DVec3;
+
+use crate::camera::Camera;
+use crate::cells::{face_plane, CellField, ConvexCells};
+
+/// The most faces a cell may have.
+pub const MAX_FACES: usize = 16;
+
+/// `c + di·i + dj·j`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Affine {
+    pub c: f64,
+    pub di: f64,
+    pub dj: f64,
+}
+
+impl Affine {
+    #[inline]
+    fn scaled(self, k: f64) -> Affine {
+        Affine {
+            c: self.c * k,
+            di: self.di * k,
+            dj: self.dj * k,
+        }
+    }
+    /// The row-constant part, evaluated in a fixed order so shared faces agree bitwise.
+    #[inline]
+    pub fn row(&self, j: f64) -> f64 {
+        self.c + self.dj * j
+    }
+}
+
+/// Per-frame camera constants in the form the rasterizer uses.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct View {
+    pub perspective: bool,
+    pub eye: DVec3,
+    pub forward: DVec3,
+    pub right: DVec3,
+    pub up: DVec3,
+    pub du: f64,
+    pub u0: f64,
+    pub dv: f64,
+    pub v0: f64,
+}
+
+impl View {
+    pub fn new(camera: &Camera) -> Self {
+        let (du, u0) = camera.u_affine();
+        let (dv, v0) = camera.v_affine();
+        Self {
+            perspective: camera.is_perspective(),
+            eye: camera.eye(),
+            forward: camera.forward(),
+            right: camera.right(),
+            up: camera.true_up(),
+            du,
+            u0,
+            dv,
+            v0,
+        }
+    }
+
+    /// `a·forward + b·right + c·up` as an affine function of the pixel, for a vector `n`:
+    /// `n·forward·a0 + n·right·u(i) + n·up·v(j)` with `a0` the forward weight.
+    #[inline]
+    fn dir_affine(&self, n: DVec3, forward_weight: f64) -> Affine {
+        let (nf, nr, nu) = (n.dot(self.forward), n.dot(self.right), n.dot(self.up));
+        Affine {
+            c: nf * forward_weight + self.u0 * nr + self.v0 * nu,
+            di: self.du * nr,
+            dj: self.dv * nu,
+        }
+    }
+}
+
+/// An inclusive-exclusive pixel rectangle `[x0, x1) × [y0, y1)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelRect {
+    /// First column.
+    pub x0: u32,
+    /// First row.
+    pub y0: u32,
+    /// One past the last column.
+    pub x1: u32,
+    /// One past the last row.
+    pub y1: u32,
+}
+
+impl PixelRect {
+    /// The intersection, if not empty.
+    #[must_use]
+    pub fn intersect(&self, o: &PixelRect) -> Option<PixelRect> {
+        let r = PixelRect {
+            x0: self.x0.max(o.x0),
+            y0: self.y0.max(o.y0),
+            x1: self.x1.min(o.x1),
+            y1: self.y1.min(o.y1),
+        };
+        (r.x0 < r.x1 && r.y0 < r.y1).then_some(r)
+    }
+}
+
+/// Screen bounds of a cell from its vertices' camera coordinates, clipped to the part at
+/// `z_c ≥ 0` (rays count `t ≥ 0`) and to the image; `None` if nothing can be covered.
+pub(crate) fn screen_bounds(camera: &Camera, cam: &[DVec3]) -> Option<PixelRect> {
+    let (w, h) = (f64::from(camera.width()), f64::from(camera.height()));
+    let (mut x_lo, mut x_hi, mut y_lo, mut y_hi) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    let mut add = |p: [f64; 2]| {
+        x_lo = x_lo.min(p[0]);
+        x_hi = x_hi.max(p[0]);
+        y_lo = y_lo.min(p[1]);
+        y_hi = y_hi.max(p[1]);
+    };
+    let persp = camera.is_perspective();
+    let mut dirs: Vec<[f64; 2]> = Vec::new();
+    let mut any_front = false;
+    for (a, &pa) in cam.iter().enumerate() {
+        if pa.z > 0.0 {
+            any_front = true;
+            add(camera.camera_to_screen(pa));
+            continue;
+        }
+        // pa is behind (or on) the eye plane: clip every segment to a vertex in front.
+        // (All vertex pairs, a superset of the edges, so the bounds stay conservative.)
+        for (b, &pb) in cam.iter().enumerate() {
+            if b == a || pb.z <= 0.0 {
+                continue;
+            }
+            let x = pa + (pb - pa) * (pa.z / (pa.z - pb.z));
+            if !persp {
+                add(camera.camera_to_screen(DVec3::new(x.x, x.y, 0.0)));
+                continue;
+            }
+            // On z_c = 0 the point projects to infinity in the direction (x, y).
+            if x.x == 0.0 && x.y == 0.0 {
+                return Some(PixelRect {
+                    x0: 0,
+                    y0: 0,
+                    x1: camera.width(),
+                    y1: camera.height(),
+                });
+            }
+            // Points just in front of it project to infinity along (x, y), from the finite
+            // part of the projection; a zero component leaves that axis alone.
+            dirs.push([x.x, x.y]);
+        }
+    }
+    if !any_front {
+        return None;
+    }
+    for [dx, dy] in dirs {
+        if dx > 0.0 {
+            x_hi = f64::INFINITY;
+        } else if dx < 0.0 {
+            x_lo = f64::NEG_INFINITY;
+        }
+        if dy > 0.0 {
+            y_lo = f64::NEG_INFINITY;
+        } else if dy < 0.0 {
+            y_hi = f64::INFINITY;
+        }
+    }
+    // Pixel centres i + 0.5 inside [x_lo, x_hi], widened by one pixel for rounding.
+    let lo = |v: f64, max: f64| ((v - 0.5).floor() - 1.0).clamp(0.0, max);
+    let hi = |v: f64, max: f64| ((v - 0.5).ceil() + 2.0).clamp(0.0, max);
+    let r = PixelRect {
+        x0: lo(x_lo, w) as u32,
+        y0: lo(y_lo, h) as u32,
+        x1: hi(x_hi, w) as u32,
+        y1: hi(y_hi, h) as u32,
+    };
+    (r.x0 < r.x1 && r.y0 < r.y1).then_some(r)
+}
+
+/// How `f` is found at the entry and exit points.
+#[derive(Clone, Copy, Debug)]
+enum FieldSetup {
+    /// `f = fe + τ·G(i, j)` (perspective) or `f = fe(i, j) + t·gf` (orthographic).
+    Linear { fe: Affine, g: Affine },
+    /// Evaluated at the world points.
+    General(CellField),
+}
+
+/// A cell prepared for one view: its face planes as affine functions of the pixel.
+#[derive(Clone, Debug)]
+pub(crate) struct CellSetup {
+    /// Entry planes (`w` in perspective, `t` in orthographic).
+    front: [Affine; MAX_FACES],
+    n_front: usize,
+    /// Exit planes.
+    back: [Affine; MAX_FACES],
+    n_back: usize,
+    /// Edge-on faces: the pixel must have value `< 0` (ties broken by a symbolic nudge).
+    edge: [Affine; MAX_FACES],
+    n_edge: usize,
+    field: FieldSetup,
+}
+
+/// Why a cell cannot be prepared.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum SetupError {
+    TooManyFaces(usize),
+}
+
+impl CellSetup {
+    pub fn new<M: ConvexCells + ?Sized>(
+        mesh: &M,
+        values: &[f64],
+        cell: usize,
+        view: &View,
+    ) -> Result<Self, SetupError> {
+        let faces = mesh.cell_faces(cell);
+        if faces.len() > MAX_FACES {
+            return Err(SetupError::TooManyFaces(faces.len()));
+        }
+        let verts = mesh.cell_vertices(cell);
+        let points = mesh.points();
+        let mut s = CellSetup {
+            front: [Affine::default(); MAX_FACES],
+            n_front: 0,
+            back: [Affine::default(); MAX_FACES],
+            n_back: 0,
+            edge: [Affine::default(); MAX_FACES],
+            n_edge: 0,
+            field: FieldSetup::General(mesh.cell_field(cell, values)),
+        };
+        let mut ids = [0u32; 16];
+        for face in faces {
+            let k = face.len().min(16);
+            for (slot, id) in face.iter().zip(ids.iter_mut()) {
+                *id = verts[*slot];
+            }
+            let plane = face_plane(points, &ids[..k]);
+            let n = plane.normal;
+            if view.perspective {
+                let sign = n.dot(view.eye) - plane.offset;
+                let d = view.dir_affine(n, 1.0);
+                if sign == 0.0 {
+                    s.edge[s.n_edge] = d;
+                    s.n_edge += 1;
+                } else {
+                    let w = d.scaled(-1.0 / sign);
+                    // Exact negation symmetry: compute −D/s as (D·(−1/s)) would not be
+                    // symmetric under (D, s) → (−D, −s) unless done identically; it is,
+                    // because both factors flip sign exactly.
+                    if sign > 0.0 {
+                        s.front[s.n_front] = w;
+                        s.n_front += 1;
+                    } else {
+                        s.back[s.n_back] = w;
+                        s.n_back += 1;
+                    }
+                }
+            } else {
+                let delta = n.dot(view.forward);
+                let mut sd = view.dir_affine(n, 0.0);
+                sd.c += n.dot(view.eye) - plane.offset;
+                if delta == 0.0 {
+                    s.edge[s.n_edge] = sd;
+                    s.n_edge += 1;
+                } else {
+                    let t = sd.scaled(-1.0 / delta);
+                    if delta < 0.0 {
+                        s.front[s.n_front] = t;
+                        s.n_front += 1;
+                    } else {
+                        s.back[s.n_back] = t;
+                        s.n_back += 1;
+                    }
+                }
+            }
+        }
+        if let FieldSetup::General(CellField::Linear {
+            origin,
+            value,
+            gradient,
+        }) = s.field
+        {
+            let at_eye = value + gradient.dot(view.eye - origin);
+            s.field = if view.perspective {
+                FieldSetup::Linear {
+                    fe: Affine {
+                        c: at_eye,
+                        di: 0.0,
+                        dj: 0.0,
+                    },
+                    g: view.dir_affine(gradient, 1.0),
+                }
+            } else {
+                let mut fe = view.dir_affine(gradient, 0.0);
+                fe.c += at_eye;
+                FieldSetup::Linear {
+                    fe,
+                    g: Affine {
+                        c: gradient.dot(view.forward),
+                        di: 0.0,
+                        dj: 0.0,
+                    },
+                }
+            };
+        }
+        Ok(s)
+    }
+}
+
+/// Calls `frag(i, j, length, f_in, f_out)` for every pixel of `rect` whose ray crosses the
+/// cell, with the world length inside and `f` at the entry and the exit.
+#[inline]
+pub(crate) fn scan_cell(
+    setup: &CellSetup,
+    view: &View,
+    rect: PixelRect,
+    mut frag: impl FnMut(u32, u32, f64, f64, f64),
+) {
+    let front = &setup.front[..setup.n_front];
+    let back = &setup.back[..setup.n_back];
+    let edge = &setup.edge[..setup.n_edge];
+    let mut front_row = [0.0f64; MAX_FACES];
+    let mut back_row = [0.0f64; MAX_FACES];
+    let mut edge_row = [0.0f64; MAX_FACES];
+    for j in rect.y0..rect.y1 {
+        let jf = f64::from(j);
+        for (r, a) in front_row.iter_mut().zip(front) {
+            *r = a.row(jf);
+        }
+        for (r, a) in back_row.iter_mut().zip(back) {
+            *r = a.row(jf);
+        }
+        for (r, a) in edge_row.iter_mut().zip(edge) {
+            *r = a.row(jf);
+        }
+        let v = view.dv * jf + view.v0;
+        'pixel: for i in rect.x0..rect.x1 {
+            let fi = f64::from(i);
+            for (k, a) in edge.iter().enumerate() {
+                let x = edge_row[k] + a.di * fi;
+                // Exactly on the plane: decide as for the pixel nudged by (+ε, +ε²).
+                if !(x < 0.0 || (x == 0.0 && (a.di < 0.0 || (a.di == 0.0 && a.dj < 0.0)))) {
+                    continue 'pixel;
+                }
+            }
+            let u = view.du * fi + view.u0;
+            if view.perspective {
+                let mut w_in = f64::INFINITY;
+                for (k, a) in front.iter().enumerate() {
+                    w_in = w_in.min(front_row[k] + a.di * fi);
+                }
+                let mut w_out = 0.0f64;
+                for (k, a) in back.iter().enumerate() {
+                    w_out = w_out.max(back_row[k] + a.di * fi);
+                }
+                if !(w_in > w_out && w_out > 0.0) {
+                    continue;
+                }
+                let tau_in = if front.is_empty() { 0.0 } else { 1.0 / w_in };
+                let tau_out = 1.0 / w_out;
+                let k_ij = (1.0 + u * u + v * v).sqrt();
+                let len = k_ij * (tau_out - tau_in);
+                let (f_in, f_out) = match &setup.field {
+                    FieldSetup::Linear { fe, g } => {
+                        let gg = g.row(jf) + g.di * fi;
+                        (fe.c + tau_in * gg, fe.c + tau_out * gg)
+                    }
+                    FieldSetup::General(fld) => {
+                        let d = view.forward + u * view.right + v * view.up;
+                        (
+                            fld.eval(view.eye + tau_in * d),
+                            fld.eval(view.eye + tau_out * d),
+                        )
+                    }
+                };
+                frag(i, j, len, f_in, f_out);
+            } else {
+                let mut t_in = 0.0f64;
+                for (k, a) in front.iter().enumerate() {
+                    t_in = t_in.max(front_row[k] + a.di * fi);
+                }
+                let mut t_out = f64::INFINITY;
+                for (k, a) in back.iter().enumerate() {
+                    t_out = t_out.min(back_row[k] + a.di * fi);
+                }
+                if !(t_in < t_out && t_out < f64::INFINITY) {
+                    continue;
+                }
+                let len = t_out - t_in;
+                let (f_in, f_out) = match &setup.field {
+                    FieldSetup::Linear { fe, g } => {
+                        let f0 = fe.row(jf) + fe.di * fi;
+                        (f0 + t_in * g.c, f0 + t_out * g.c)
+                    }
+                    FieldSetup::General(fld) => {
+                        let o = view.eye + u * view.right + v * view.up;
+                        (
+                            fld.eval(o + t_in * view.forward),
+                            fld.eval(o + t_out * view.forward),
+                        )
+                    }
+                };
+                frag(i, j, len, f_in, f_out);
+            }
+        }
+    }
+}
