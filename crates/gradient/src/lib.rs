@@ -64,9 +64,10 @@ pub enum Estimator {
     /// Plain mean of the incident tetrahedra's gradients (paper §6).
     Average,
     /// Volume-weighted mean of the incident tetrahedra's gradients.
-    #[default]
     VolumeWeighted,
-    /// Least-squares fit over the vertex's edges.
+    /// Least-squares fit over the vertex's edges: the default, the only one of the three that
+    /// slivers cannot blow up.
+    #[default]
     LeastSquares,
 }
 
@@ -332,7 +333,7 @@ fn solve_sym3(a: &[f64; 9]) -> Option<DVec3> {
     let [a00, a01, a02, a11, a12, a22, b0, b1, b2] = *a;
     let scale = a00.max(a11).max(a22);
     let tol = scale * 1e-12;
-    if !(scale > 0.0) || !scale.is_finite() || a00 <= tol {
+    if scale.is_nan() || scale <= 0.0 || !scale.is_finite() || a00 <= tol {
         return None;
     }
     let l00 = a00.sqrt();
@@ -376,7 +377,7 @@ fn solve_sym3(a: &[f64; 9]) -> Option<DVec3> {
 #[inline]
 pub fn normal_from_gradient(g: DVec3, fallback: DVec3) -> DVec3 {
     let m = g.abs().max_element();
-    if !(m > 0.0) || !m.is_finite() {
+    if m.is_nan() || m <= 0.0 || !m.is_finite() {
         return fallback;
     }
     // Scaling by a power of two near 1/m is exact and keeps |g/m| in [1, √3·2].

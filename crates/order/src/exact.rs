@@ -173,14 +173,14 @@ fn exact_direction_sign(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> Orientation {
     }
     let mut sum = Vec::with_capacity(32);
     // n_i = u_j w_k − u_k w_j for (i, j, k) cyclic; the determinant is Σ_i d_i n_i.
-    for i in 0..3 {
+    for (i, &di) in dd.iter().enumerate() {
         let (j, k) = ((i + 1) % 3, (i + 2) % 3);
         for (p, q, sign) in [(j, k, 1.0), (k, j, -1.0)] {
             for &up in &u[p] {
                 for &wq in &w[q] {
                     let (hi, lo) = two_product(up, wq);
                     for part in [hi, lo] {
-                        let (x, y) = two_product(part, sign * dd[i]);
+                        let (x, y) = two_product(part, sign * di);
                         grow_expansion(&mut sum, x);
                         grow_expansion(&mut sum, y);
                     }

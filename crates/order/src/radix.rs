@@ -31,6 +31,9 @@ pub(crate) fn key_bits(x: f64) -> u64 {
     }
 }
 
+/// A key's order-preserving bits and its cell index.
+type Pair = (u64, u32);
+
 const DIGIT_BITS: u32 = 11;
 const BUCKETS: usize = 1 << DIGIT_BITS;
 const PASSES: usize = 6; // 6 × 11 ≥ 64
@@ -94,7 +97,7 @@ pub(crate) fn radix_sort(items: &mut [(u64, u32)], buf: &mut [(u64, u32)]) {
             *o = sum;
             sum += k;
         }
-        let (src, dst): (&[(u64, u32)], &mut [(u64, u32)]) = if src_is_items {
+        let (src, dst): (&[Pair], &mut [Pair]) = if src_is_items {
             (&*items, &mut *buf)
         } else {
             (&*buf, &mut *items)
