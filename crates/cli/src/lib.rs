@@ -5,7 +5,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod input;
 mod mesh_cmd;
+pub mod progress;
 mod render_cmd;
 
 /// Renders scattered 3D scalar data as a glowing density cloud with contour surfaces.

@@ -1,15 +1,87 @@
-//! `tetcloud mesh`: load, tetrahedralize, validate, write.
+//! `tetcloud mesh`: load a point cloud, tetrahedralize it (3D Delaunay), optionally validate
+//! the result, and write it for ParaView.
 
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
 use clap::Args;
+use tetcloud_delaunay::{check_delaunay, check_topology, triangulate_with_progress};
+
+use crate::input::{load_points, InputArgs};
+use crate::progress::Progress;
 
 /// Arguments of `tetcloud mesh`.
 #[derive(Args, Debug)]
 pub struct MeshArgs {
-    /// Input point cloud (CSV).
-    pub input: std::path::PathBuf,
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Where to write the mesh: `.vtu` (VTK XML, binary) or `.vtk` (legacy ASCII). Without
+    /// it, the mesh is built (and timed, and validated) but not written.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Check the result: exact orientation, symmetric adjacency, Euler's relation, the
+    /// empty-sphere property and convex hull coverage.
+    #[arg(long)]
+    pub validate: bool,
+    /// Print the time of each phase (load, sort, insert, triangulate, validate, write).
+    #[arg(long)]
+    pub timings: bool,
 }
 
 /// Runs `tetcloud mesh`.
-pub fn run(_args: &MeshArgs) -> anyhow::Result<()> {
-    anyhow::bail!("not implemented yet")
+pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
+    if let Some(out) = &args.output {
+        crate::input::check_output_extension(out, &["vtu", "vtk"])?;
+    }
+    let t_load = Instant::now();
+    let cloud = load_points(&args.input)?;
+    let load_time = t_load.elapsed();
+    let n = cloud.points.len();
+    let bar = Progress::new(n as u64, "tetrahedralizing");
+    let tri = triangulate_with_progress(cloud.points, &mut |done, _| bar.set(done as u64))
+        .with_context(|| format!("cannot tetrahedralize {}", args.input.path.display()))?;
+    bar.finish();
+    eprintln!(
+        "{} points -> {} tetrahedra ({} on the hull)",
+        tri.mesh.num_vertices(),
+        tri.mesh.num_tets(),
+        tri.mesh
+            .neighbors
+            .iter()
+            .flatten()
+            .filter(|&&n| n == tetcloud_geom::NO_NEIGHBOR)
+            .count()
+    );
+    let mut validate_time = None;
+    if args.validate {
+        let t = Instant::now();
+        check_topology(&tri.mesh).context("the mesh failed its topology check (a bug: please report it)")?;
+        check_delaunay(&tri.mesh).context("the mesh failed its Delaunay check (a bug: please report it)")?;
+        validate_time = Some(t.elapsed());
+        eprintln!("validated: topology, orientation, Euler, empty spheres, convex hull");
+    }
+    let mut write_time = None;
+    if let Some(out) = &args.output {
+        let t = Instant::now();
+        let values: Vec<f64> = tri.input_index.iter().map(|&i| cloud.values[i as usize]).collect();
+        tetcloud_io::vtk::write_mesh(out, &tri.mesh, &values, &cloud.value_name)
+            .with_context(|| format!("cannot write {}", out.display()))?;
+        write_time = Some(t.elapsed());
+        eprintln!("wrote {}", out.display());
+    }
+    if args.timings {
+        let secs = |d: Duration| d.as_secs_f64();
+        println!("load: {:.6} s", secs(load_time));
+        println!("sort: {:.6} s", secs(tri.sort_time));
+        println!("insert: {:.6} s", secs(tri.insert_time));
+        println!("triangulate: {:.6} s", secs(tri.sort_time + tri.insert_time));
+        if let Some(d) = validate_time {
+            println!("validate: {:.6} s", secs(d));
+        }
+        if let Some(d) = write_time {
+            println!("write: {:.6} s", secs(d));
+        }
+    }
+    Ok(())
 }
