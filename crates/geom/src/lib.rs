@@ -9,6 +9,7 @@
 //! `(b − a) × (c − a) · (d − a) > 0`, i.e. `d` lies on the side the right-hand normal of
 //! triangle `abc` points to. This is VTK's convention for `VTK_TETRA`.
 
+mod bigint;
 pub mod mesh;
 pub mod predicates;
 pub mod simplex;

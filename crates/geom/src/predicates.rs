@@ -11,6 +11,9 @@
 //!    of bits (lattices with integer or dyadic spacing, the paper's main case, and quantized
 //!    data), the determinant is evaluated exactly in `i64`/`i128`. This settles the exact
 //!    zeros of cospherical lattice cells in a few nanoseconds instead of expansion arithmetic;
+//!    When the differences are exact but span more bits (up to 62, as on grids with decimal
+//!    spacing such as `i/49`, whose boxes are still exactly cospherical), `insphere` is
+//!    evaluated in 384-bit integers: no expansion arithmetic and no large scratch buffers;
 //! 3. `robust` (Shewchuk's adaptive predicates): stage A with the exact permanent, stage B on
 //!    the rounded differences (which is already exact, and returns exact zeros, when the
 //!    differences have no rounding error, as on lattices with integer or dyadic spacing),
@@ -28,6 +31,8 @@
 
 use glam::DVec3;
 use robust::Coord3D;
+
+use crate::bigint::I384;
 
 /// The sign of `orient3d(a, b, c, d)`: on which side of the oriented plane `abc` `d` lies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -104,6 +109,9 @@ fn orient3d_raw(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
     if let Some(det) = orient3d_small_int([ad, bd, cd], [a, b, c], d) {
         return det;
     }
+    if let Some(det) = orient3d_wide_int([ad, bd, cd], [a, b, c], d) {
+        return det;
+    }
     robust::orient3d(coord(a), coord(b), coord(c), coord(d))
 }
 
@@ -139,6 +147,9 @@ fn insphere_raw(a: DVec3, b: DVec3, c: DVec3, d: DVec3, e: DVec3) -> f64 {
         }
     }
     if let Some(det) = insphere_small_int([ae, be, ce, de], [a, b, c, d], e) {
+        return det;
+    }
+    if let Some(det) = insphere_wide_int([ae, be, ce, de], [a, b, c, d], e) {
         return det;
     }
     robust::insphere(coord(a), coord(b), coord(c), coord(d), coord(e))
@@ -177,22 +188,66 @@ fn small_ints<const N: usize>(
     if biased == 0 {
         return None; // subnormal: leave it to robust
     }
-    // m < 2^(biased − 1022), so m·scale < 2^max_bits.
-    let scale = 2f64.powi(max_bits + 1022 - biased);
+    // m < 2^(biased − 1022), so m·scale < 2^max_bits. The power of two is built from its
+    // bits (max_bits + 1022 − biased stays in the normal exponent range for the inputs
+    // that get here: m is at least 2^-1022 and max_bits ≤ 62).
+    let exponent = max_bits + 1022 - biased;
+    if !(-1022..=1023).contains(&exponent) {
+        return None;
+    }
+    let scale = f64::from_bits(((exponent + 1023) as u64) << 52);
     let mut out = [[0i64; 3]; N];
     for i in 0..N {
         let scaled = diffs[i] * scale;
-        if scaled != scaled.trunc() {
-            return None;
-        }
         for k in 0..3 {
-            if !exact_difference(p[i][k], q[k], diffs[i][k]) {
+            // |scaled| < 2^62 fits i64; the round trip is exact iff scaled is an integer.
+            let int = scaled[k] as i64;
+            if int as f64 != scaled[k] || !exact_difference(p[i][k], q[k], diffs[i][k]) {
                 return None;
             }
-            out[i][k] = scaled[k] as i64;
+            out[i][k] = int;
         }
     }
     Some(out)
+}
+
+/// `det(ad, bd, cd)` exactly for exact differences spanning at most 62 bits, in 384-bit
+/// integers (|det| < 6·2^186).
+#[cold]
+fn orient3d_wide_int(diffs: [DVec3; 3], p: [DVec3; 3], d: DVec3) -> Option<f64> {
+    let [a, b, c] = small_ints(diffs, p, d, 62)?;
+    let w = i128::from;
+    let m = |x: i64, y: i64, z: i64, v: i64| w(x) * w(y) - w(z) * w(v);
+    let term = |z: i64, minor: i128| I384::from_i128(minor).mul_i128(w(z));
+    let det = term(a[2], m(b[0], c[1], c[0], b[1]))
+        .add(term(b[2], m(c[0], a[1], a[0], c[1])))
+        .add(term(c[2], m(a[0], b[1], b[0], a[1])));
+    Some(f64::from(det.signum()))
+}
+
+/// robust's insphere determinant exactly, for exact differences spanning at most 62 bits
+/// (|det| < 4·2^125.6·2^188.6 < 2^317), in 384-bit integers: the common case of grids with
+/// decimal spacing (`i/49` rounded), whose boxes are exactly cospherical but whose
+/// coordinates are not small integers.
+#[cold]
+fn insphere_wide_int(diffs: [DVec3; 4], p: [DVec3; 4], e: DVec3) -> Option<f64> {
+    let [a, b, c, d] = small_ints(diffs, p, e, 62)?;
+    let w = i128::from;
+    let m2 = |u: [i64; 3], v: [i64; 3]| w(u[0]) * w(v[1]) - w(v[0]) * w(u[1]);
+    let (ab, bc, cd, da, ac, bd) = (m2(a, b), m2(b, c), m2(c, d), m2(d, a), m2(a, c), m2(b, d));
+    let big = I384::from_i128;
+    let term = |z: i64, m: i128| big(m).mul_i128(w(z));
+    let abc = term(a[2], bc).sub(term(b[2], ac)).add(term(c[2], ab));
+    let bcd = term(b[2], cd).sub(term(c[2], bd)).add(term(d[2], bc));
+    let cda = term(c[2], da).add(term(d[2], ac)).add(term(a[2], cd));
+    let dab = term(d[2], ab).add(term(a[2], bd)).add(term(b[2], da));
+    let lift = |u: [i64; 3]| w(u[0]) * w(u[0]) + w(u[1]) * w(u[1]) + w(u[2]) * w(u[2]);
+    let det = abc
+        .mul_i128(lift(d))
+        .sub(dab.mul_i128(lift(c)))
+        .add(cda.mul_i128(lift(b)))
+        .sub(bcd.mul_i128(lift(a)));
+    Some(f64::from(det.signum()))
 }
 
 #[inline]

@@ -143,6 +143,34 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
+
+    /// Decimal grids (`i/49` rounded): exact differences too wide for 128-bit integers go
+    /// through the 384-bit stage, which must agree with robust's expansion arithmetic.
+    #[test]
+    fn wide_integer_stage_agrees_with_robust(
+        p in [small_point(49), small_point(49), small_point(49), small_point(49), small_point(49)],
+        denominator in prop_oneof![Just(49.0), Just(10.0), Just(3.0), Just(1e3)],
+        shift in prop_oneof![Just(0.0), Just(0.5), Just(7.0)],
+    ) {
+        let v: Vec<DVec3> = p.iter().map(|&q| to_vec(q, 1.0, 0.0) / denominator + DVec3::splat(shift)).collect();
+        let o = robust::orient3d(coord(v[0]), coord(v[1]), coord(v[2]), coord(v[3]));
+        prop_assert_eq!(orient3d_raw(v[0], v[1], v[2], v[3]).signum(), if o == 0.0 { 0.0 } else { o.signum() });
+        let i = robust::insphere(coord(v[0]), coord(v[1]), coord(v[2]), coord(v[3]), coord(v[4]));
+        prop_assert_eq!(insphere_raw(v[0], v[1], v[2], v[3], v[4]).signum(), if i == 0.0 { 0.0 } else { i.signum() });
+    }
+
+    /// Boxes stay exactly cospherical after rounding: the exact stages must return zero.
+    #[test]
+    fn rounded_boxes_are_exactly_cospherical(lo in small_point(40), size in [1i64..5, 1i64..5, 1i64..5]) {
+        let c = |i: usize, k: usize| (lo[k] + if i >> k & 1 == 1 { size[k] } else { 0 }) as f64 / 49.0;
+        let corner = |i: usize| DVec3::new(c(i, 0), c(i, 1), c(i, 2));
+        prop_assert_eq!(insphere_raw(corner(0), corner(1), corner(2), corner(4), corner(7)), 0.0);
+        prop_assert_eq!(orient3d_raw(corner(0), corner(1), corner(2), corner(3)), 0.0);
+    }
+}
+
 #[test]
 fn shift_by_1e6_keeps_lattice_degeneracy_exact() {
     // Eight cube corners translated far away stay exactly cospherical.
