@@ -69,7 +69,7 @@ pub enum CellMeshError {
         /// Points given.
         got: usize,
     },
-    /// More cells, faces or face vertices than 32-bit ids can name.
+    /// More than 2³¹ − 1 cells, or more faces or face vertices than 32-bit ids can name.
     #[error("the mesh is too large for 32-bit ids")]
     TooLarge,
 }
@@ -126,9 +126,7 @@ impl CellMeshBuilder {
 
     /// Checks every id and point and builds the cell-to-face table.
     pub fn build(self) -> Result<CellMesh, CellMeshError> {
-        if self.too_large
-            || self.num_cells >= NO_CELL as usize
-            || self.face_cells.len() >= u32::MAX as usize
+        if self.too_large || self.num_cells >= 1 << 31 || self.face_cells.len() >= u32::MAX as usize
         {
             return Err(CellMeshError::TooLarge);
         }

@@ -38,12 +38,19 @@ const NONE: u8 = 0;
 const OWNER_FIRST: u8 = 1;
 const NEIGHBOR_FIRST: u8 = 2;
 
+/// Set in a [`Mpvo`] slot when the slot's cell owns the face.
+const OWNER_BIT: u32 = 1 << 31;
+
 /// A cell mesh prepared for MPVO (boundary checked once).
 #[derive(Clone, Debug)]
 pub struct Mpvo<'m> {
     mesh: &'m CellMesh,
     boundary: BoundaryReport,
     policy: BoundaryPolicy,
+    /// Per cell, CSR like [`CellMesh::cell_faces`]: `(face, other cell | OWNER_BIT if this cell
+    /// owns the face)`, so the sort never looks up `face_cells`.
+    slots: Vec<(u32, u32)>,
+    offsets: Vec<u32>,
 }
 
 /// An MPVO result.
@@ -60,11 +67,34 @@ impl<'m> Mpvo<'m> {
     /// Prepares `mesh`, checking its boundary ([`boundary_report`]).
     #[must_use]
     pub fn new(mesh: &'m CellMesh) -> Self {
+        let nc = mesh.num_cells();
+        let mut offsets = Vec::with_capacity(nc + 1);
+        offsets.push(0u32);
+        let mut slots = Vec::new();
+        for c in 0..nc {
+            for &f in mesh.cell_faces(c) {
+                let [o, n] = mesh.face_cells(f as usize);
+                if n == NO_CELL {
+                    continue;
+                }
+                let entry = if o as usize == c { n | OWNER_BIT } else { o };
+                slots.push((f, entry));
+            }
+            offsets.push(slots.len() as u32);
+        }
         Mpvo {
             mesh,
             boundary: boundary_report(mesh),
             policy: BoundaryPolicy::default(),
+            slots,
+            offsets,
         }
+    }
+
+    /// Interior-face slots of cell `c`.
+    #[inline]
+    fn slots(&self, c: usize) -> &[(u32, u32)] {
+        &self.slots[self.offsets[c] as usize..self.offsets[c + 1] as usize]
     }
 
     /// Sets the policy for non-convex boundaries.
@@ -127,21 +157,24 @@ impl<'m> Mpvo<'m> {
                 warped
             })
             .sum();
-        // The cell that comes second across face f, if any.
-        let back_of = |f: usize| -> Option<u32> {
-            let [o, n] = mesh.face_cells(f);
-            match dirs[f] {
-                OWNER_FIRST => Some(n),
-                NEIGHBOR_FIRST => Some(o),
+        // For a slot `(f, entry)` of some cell: the other cell, and whether the slot's cell
+        // comes first (Some(true)), second (Some(false)) or is unordered (None) across f.
+        let relation = |(f, entry): (u32, u32)| -> (u32, Option<bool>) {
+            let other = entry & !OWNER_BIT;
+            let owner = entry & OWNER_BIT != 0;
+            let rel = match dirs[f as usize] {
+                OWNER_FIRST => Some(owner),
+                NEIGHBOR_FIRST => Some(!owner),
                 _ => None,
-            }
+            };
+            (other, rel)
         };
         let mut indegree: Vec<u32> = (0..nc)
             .into_par_iter()
             .map(|c| {
-                mesh.cell_faces(c)
+                self.slots(c)
                     .iter()
-                    .filter(|&&f| back_of(f as usize) == Some(c as u32))
+                    .filter(|&&s| relation(s).1 == Some(false))
                     .count() as u32
             })
             .collect();
@@ -151,14 +184,12 @@ impl<'m> Mpvo<'m> {
         while head < queue.len() {
             let c = queue[head];
             head += 1;
-            for &f in mesh.cell_faces(c as usize) {
-                if let Some(b) = back_of(f as usize) {
-                    if b != c {
-                        let d = &mut indegree[b as usize];
-                        *d -= 1;
-                        if *d == 0 {
-                            queue.push(b);
-                        }
+            for &s in self.slots(c as usize) {
+                if let (b, Some(true)) = relation(s) {
+                    let d = &mut indegree[b as usize];
+                    *d -= 1;
+                    if *d == 0 {
+                        queue.push(b);
                     }
                 }
             }
@@ -166,10 +197,8 @@ impl<'m> Mpvo<'m> {
         if queue.len() < nc {
             let remaining: Vec<usize> = (0..nc).filter(|&c| indegree[c] > 0).collect();
             let cycle = find_cycle(&remaining, |c, push| {
-                for &f in mesh.cell_faces(c) {
-                    if back_of(f as usize) == Some(c as u32) {
-                        let [o, n] = mesh.face_cells(f as usize);
-                        let front = if o as usize == c { n } else { o };
+                for &s in self.slots(c) {
+                    if let (front, Some(false)) = relation(s) {
                         if indegree[front as usize] > 0 {
                             push(front as usize);
                         }
