@@ -47,9 +47,13 @@ pub fn load_points(args: &InputArgs) -> anyhow::Result<PointCloud> {
         merge_tolerance: args.merge_tolerance,
         ..CsvOptions::default()
     };
-    let cloud = load_csv(&args.path, &opts).with_context(|| format!("cannot load {}", args.path.display()))?;
+    let cloud = load_csv(&args.path, &opts)
+        .with_context(|| format!("cannot load {}", args.path.display()))?;
     if cloud.skipped_rows > 0 {
-        eprintln!("warning: skipped {} invalid rows, for example:", cloud.skipped_rows);
+        eprintln!(
+            "warning: skipped {} invalid rows, for example:",
+            cloud.skipped_rows
+        );
         for m in &cloud.skipped_messages {
             eprintln!("  {m}");
         }
@@ -69,13 +73,20 @@ pub fn load_points(args: &InputArgs) -> anyhow::Result<PointCloud> {
 /// # Errors
 /// When the extension is not one of `allowed`.
 pub fn check_output_extension(path: &Path, allowed: &[&str]) -> anyhow::Result<()> {
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     match ext {
         Some(e) if allowed.contains(&e.as_str()) => Ok(()),
         _ => anyhow::bail!(
             "cannot write {}: the file name must end in {}",
             path.display(),
-            allowed.iter().map(|a| format!(".{a}")).collect::<Vec<_>>().join(" or ")
+            allowed
+                .iter()
+                .map(|a| format!(".{a}"))
+                .collect::<Vec<_>>()
+                .join(" or ")
         ),
     }
 }

@@ -56,15 +56,21 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
     let mut validate_time = None;
     if args.validate {
         let t = Instant::now();
-        check_topology(&tri.mesh).context("the mesh failed its topology check (a bug: please report it)")?;
-        check_delaunay(&tri.mesh).context("the mesh failed its Delaunay check (a bug: please report it)")?;
+        check_topology(&tri.mesh)
+            .context("the mesh failed its topology check (a bug: please report it)")?;
+        check_delaunay(&tri.mesh)
+            .context("the mesh failed its Delaunay check (a bug: please report it)")?;
         validate_time = Some(t.elapsed());
         eprintln!("validated: topology, orientation, Euler, empty spheres, convex hull");
     }
     let mut write_time = None;
     if let Some(out) = &args.output {
         let t = Instant::now();
-        let values: Vec<f64> = tri.input_index.iter().map(|&i| cloud.values[i as usize]).collect();
+        let values: Vec<f64> = tri
+            .input_index
+            .iter()
+            .map(|&i| cloud.values[i as usize])
+            .collect();
         tetcloud_io::vtk::write_mesh(out, &tri.mesh, &values, &cloud.value_name)
             .with_context(|| format!("cannot write {}", out.display()))?;
         write_time = Some(t.elapsed());
@@ -75,7 +81,10 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
         println!("load: {:.6} s", secs(load_time));
         println!("sort: {:.6} s", secs(tri.sort_time));
         println!("insert: {:.6} s", secs(tri.insert_time));
-        println!("triangulate: {:.6} s", secs(tri.sort_time + tri.insert_time));
+        println!(
+            "triangulate: {:.6} s",
+            secs(tri.sort_time + tri.insert_time)
+        );
         if let Some(d) = validate_time {
             println!("validate: {:.6} s", secs(d));
         }

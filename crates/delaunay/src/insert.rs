@@ -282,12 +282,11 @@ impl<'a> Builder<'a> {
             self.tds.cells[id as usize].n[b.face as usize] = b.outer;
             self.tds.cells[b.outer as usize].n[b.outer_face as usize] = id;
             let i = b.face as usize;
-            for s in 0..4 {
+            for (s, &(x, y)) in OTHER_TWO[i].iter().enumerate() {
                 if s == i {
                     continue;
                 }
                 // Face s of the new cell holds v and the edge of the two remaining slots.
-                let (x, y) = OTHER_TWO[i][s];
                 let (a, bb) = (tv[x], tv[y]);
                 let key = (u64::from(a.min(bb)) << 32) | u64::from(a.max(bb));
                 if let Some(code) = self.edge_match(key, (id << 2) | s as u32) {

@@ -31,10 +31,10 @@ impl I384 {
     pub(crate) fn add(self, other: Self) -> Self {
         let mut out = [0u64; 6];
         let mut carry = false;
-        for i in 0..6 {
-            let (s1, c1) = self.0[i].overflowing_add(other.0[i]);
+        for ((o, &x), &y) in out.iter_mut().zip(&self.0).zip(&other.0) {
+            let (s1, c1) = x.overflowing_add(y);
             let (s2, c2) = s1.overflowing_add(u64::from(carry));
-            out[i] = s2;
+            *o = s2;
             carry = c1 || c2;
         }
         I384(out)
