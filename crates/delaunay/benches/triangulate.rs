@@ -1,5 +1,6 @@
 //! Triangulation time at 10³ … 10⁶ points, uniform and lattice (seeded inputs).
 //! `cargo bench -p tetcloud-delaunay` (add `-- uniform/1000000` to pick one).
+#![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use criterion::{
     criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
