@@ -1,0 +1,94 @@
+//! End-to-end tests of the `tetcloud` binary on the shipped data: what a user types.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use tetcloud_delaunay::{check_delaunay, check_topology};
+use tetcloud_geom::{TetMesh, NO_NEIGHBOR};
+
+fn tetcloud() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_tetcloud"))
+}
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(name)
+}
+
+/// Rebuilds adjacency from the file's tets (by matching faces) so the validators can run on
+/// what a reader of the file sees.
+fn mesh_from_file(points: Vec<tetcloud_geom::DVec3>, tets: Vec<[u32; 4]>) -> TetMesh {
+    let mut faces = std::collections::HashMap::new();
+    let mut neighbors = vec![[NO_NEIGHBOR; 4]; tets.len()];
+    for (t, v) in tets.iter().enumerate() {
+        for i in 0..4 {
+            let mut f: Vec<u32> = (0..4).filter(|&k| k != i).map(|k| v[k]).collect();
+            f.sort_unstable();
+            if let Some((u, j)) = faces.remove(&f) {
+                neighbors[t][i] = u as u32;
+                let (u, j): (usize, usize) = (u, j);
+                neighbors[u][j] = t as u32;
+            } else {
+                faces.insert(f, (t, i));
+            }
+        }
+    }
+    TetMesh { points, tets, neighbors }
+}
+
+#[test]
+fn mesh_writes_a_valid_delaunay_vtu_and_vtk() {
+    let dir = tempfile::tempdir().unwrap();
+    for ext in ["vtu", "vtk"] {
+        let out = dir.path().join(format!("torus.{ext}"));
+        let status = tetcloud()
+            .args(["mesh", data("torus.csv").to_str().unwrap(), "--validate", "--timings", "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+        let stdout = String::from_utf8_lossy(&status.stdout);
+        assert!(stdout.lines().any(|l| l.starts_with("triangulate: ") && l.ends_with(" s")), "{stdout}");
+        let grid = if ext == "vtu" {
+            tetcloud_io::vtk::read_vtu(&out).unwrap()
+        } else {
+            tetcloud_io::vtk::read_legacy_vtk(&out).unwrap()
+        };
+        assert_eq!(grid.points.len(), 3000);
+        assert_eq!(grid.values.len(), 3000);
+        let mesh = mesh_from_file(grid.points, grid.tets);
+        check_topology(&mesh).unwrap();
+        check_delaunay(&mesh).unwrap();
+    }
+}
+
+#[test]
+fn mesh_of_the_lattice_is_valid() {
+    let out = tetcloud()
+        .args(["mesh", data("torus_lattice.csv").to_str().unwrap(), "--validate"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("4913 points"));
+}
+
+#[test]
+fn bad_input_names_file_line_and_column_and_leaves_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("bad.csv");
+    std::fs::write(&csv, "x,y,z,v\n0,0,0,1\n1,0,0,2\n0,1,zero,3\n0,0,1,4\n").unwrap();
+    let out_path = dir.path().join("out.vtu");
+    let out = tetcloud().args(["mesh", csv.to_str().unwrap(), "-o"]).arg(&out_path).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.csv:4:3:") && err.contains("\"zero\""), "{err}");
+    assert!(!out_path.exists());
+    // Coplanar input: a typed error, not a panic.
+    std::fs::write(&csv, "x,y,z,v\n0,0,0,1\n1,0,0,2\n0,1,0,3\n1,1,0,4\n").unwrap();
+    let out = tetcloud().args(["mesh", csv.to_str().unwrap()]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("plane"));
+    // Unsupported output extension is refused before any work.
+    let out = tetcloud().args(["mesh", data("torus.csv").to_str().unwrap(), "-o", "x.stl"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains(".vtu or .vtk"));
+}
