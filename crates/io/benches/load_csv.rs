@@ -29,7 +29,9 @@ fn push_17(out: &mut String, v: f64) {
     let _ = write!(out, "{v:.decimals$}");
 }
 
-fn write_file(path: &Path, rows: usize, delimiter: char) {
+/// Writes `rows` rows of four numbers separated by `delimiter`, each number enclosed in double
+/// quotes when `quoted` (which sends the file through the `csv` crate instead of the fast path).
+fn write_file(path: &Path, rows: usize, delimiter: char, quoted: bool) {
     let mut rng = ChaCha8Rng::seed_from_u64(20_240_601);
     let mut text = String::with_capacity(rows * 90);
     let _ = writeln!(text, "x{delimiter}y{delimiter}z{delimiter}value");
@@ -38,7 +40,13 @@ fn write_file(path: &Path, rows: usize, delimiter: char) {
             if k > 0 {
                 text.push(delimiter);
             }
+            if quoted {
+                text.push('"');
+            }
             push_17(&mut text, rng.gen_range(-1.6..1.6));
+            if quoted {
+                text.push('"');
+            }
         }
         text.push('\n');
     }
@@ -50,9 +58,13 @@ fn bench_load(c: &mut Criterion) {
     let mut group = c.benchmark_group("load_csv");
     group.sample_size(10);
     group.throughput(Throughput::Elements(ROWS as u64));
-    for (name, delimiter) in [("comma_1M", ','), ("whitespace_1M", ' ')] {
+    for (name, delimiter, quoted) in [
+        ("comma_1M", ',', false),
+        ("whitespace_1M", ' ', false),
+        ("quoted_comma_1M", ',', true),
+    ] {
         let path = dir.path().join(format!("{name}.csv"));
-        write_file(&path, ROWS, delimiter);
+        write_file(&path, ROWS, delimiter, quoted);
         group.bench_function(name, |b| {
             b.iter(|| {
                 let cloud = load_csv(black_box(&path), &CsvOptions::default()).expect("load");
