@@ -288,3 +288,73 @@ fn medium_uniform_and_lattice() {
         .collect();
     validate(&shifted);
 }
+
+/// The validators must fail on broken meshes, or the property tests above prove nothing.
+#[test]
+fn validators_reject_broken_meshes() {
+    use tetcloud_delaunay::ValidationError;
+    use tetcloud_geom::{TetMesh, NO_NEIGHBOR};
+    // Two tets glued on face (0,1,2): apexes 3 and 4 on either side. With the apexes close to
+    // the face and the face wide, the edge flip 2-3 gives the Delaunay mesh; this one is not.
+    let points = vec![
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(4.0, 0.0, 0.0),
+        DVec3::new(0.0, 4.0, 0.0),
+        DVec3::new(1.0, 1.0, 0.2),
+        DVec3::new(1.0, 1.0, -0.2),
+    ];
+    let tets = vec![[0, 1, 2, 3], [0, 2, 1, 4]];
+    let neighbors = vec![
+        [NO_NEIGHBOR, NO_NEIGHBOR, NO_NEIGHBOR, 1],
+        [NO_NEIGHBOR, NO_NEIGHBOR, NO_NEIGHBOR, 0],
+    ];
+    let mesh = TetMesh {
+        points,
+        tets,
+        neighbors,
+    };
+    check_topology(&mesh).expect("valid topology");
+    assert!(matches!(
+        check_delaunay(&mesh),
+        Err(ValidationError::NotDelaunay { .. })
+    ));
+
+    let mut asym = mesh.clone();
+    asym.neighbors[1][3] = NO_NEIGHBOR;
+    assert!(matches!(
+        check_topology(&asym),
+        Err(ValidationError::Asymmetric { .. })
+    ));
+
+    let mut flipped = mesh.clone();
+    flipped.tets[0].swap(0, 1);
+    assert!(matches!(
+        check_topology(&flipped),
+        Err(ValidationError::NotPositive { .. })
+    ));
+
+    // A real triangulation with one interior tetrahedron cut out: the hole makes the
+    // boundary a second sphere, so Euler's relation fails.
+    let mut removed = triangulate(uniform(60, 9)).unwrap().mesh;
+    let t = removed
+        .neighbors
+        .iter()
+        .position(|n| n.iter().all(|&m| m != NO_NEIGHBOR))
+        .unwrap();
+    for i in 0..4 {
+        let n = removed.neighbors[t][i] as usize;
+        let j = removed.back_face(n, t).unwrap();
+        removed.neighbors[n][j] = NO_NEIGHBOR;
+    }
+    removed.tets.remove(t);
+    removed.neighbors.remove(t);
+    for n in removed.neighbors.iter_mut().flatten() {
+        if *n != NO_NEIGHBOR && *n as usize > t {
+            *n -= 1;
+        }
+    }
+    assert!(matches!(
+        check_topology(&removed),
+        Err(ValidationError::Euler { .. })
+    ));
+}
