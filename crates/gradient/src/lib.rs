@@ -27,16 +27,33 @@
 //! gets `DVec3::ZERO`.
 //!
 //! Measured convergence on the torus field `f = exp(−(d/0.35)²)`, `d` the distance to the unit
-//! circle in `z = 0` (the paper's §8 test data), RMS error of the vertex gradient over interior
-//! vertices with `ρ = √(x²+y²) > 0.25` on `[−1.6, 1.6]² × [−0.8, 0.8]`, halving the spacing
-//! `h` from 1/10 to 1/40 (test `convergence_orders` prints the table):
+//! circle in `z = 0` (the paper's §8 test data): RMS error of the vertex gradient over interior
+//! vertices with `ρ = √(x²+y²) > 0.25` on `[−1.6, 1.6]² × [−0.8, 0.8]`, spacing
+//! `h = 0.2, 0.1, 0.05` (test `convergence_orders` prints this table):
 //!
-//! | mesh | Average | VolumeWeighted | LeastSquares |
+//! | mesh | estimator | RMS error at h = 0.2, 0.1, 0.05 | observed orders |
 //! |---|---|---|---|
-//! | Kuhn lattice | 2.0 | 2.0 | 2.0 |
-//! | Delaunay of jittered lattice | 1.0 | 1.1 | 1.0 |
+//! | Kuhn lattice | Average | 3.05e-1, 8.22e-2, 2.07e-2 | 1.89, 1.99 |
+//! | Kuhn lattice | VolumeWeighted | 3.05e-1, 8.22e-2, 2.07e-2 | 1.89, 1.99 |
+//! | Kuhn lattice | LeastSquares | 2.78e-1, 7.37e-2, 1.84e-2 | 1.92, 2.00 |
+//! | Delaunay, lattice jittered ±0.3h | Average | 2.86e-1, 3.53e-1, 1.00 | −0.30, −1.50 |
+//! | Delaunay, lattice jittered ±0.3h | VolumeWeighted | 2.63e-1, 1.14e-1, 9.74e-2 | 1.21, 0.22 |
+//! | Delaunay, lattice jittered ±0.3h | LeastSquares | 2.51e-1, 1.01e-1, 4.50e-2 | 1.31, 1.17 |
 //!
-//! (Symmetric lattice stencils cancel the first-order error; irregular meshes keep it.)
+//! Symmetric lattice stencils cancel the first-order error (second order); on irregular
+//! Delaunay meshes least squares is first order. The tet-gradient averages inherit the error
+//! of slivers, whose interpolant gradient is off by `O(h²·|f''| / thickness)`: the plain mean
+//! does not converge at all on random Delaunay meshes (finer meshes have worse slivers), and
+//! volume weighting damps but does not remove it. On a lattice jittered by `10⁻⁶·h`
+//! (Delaunay full of near-flat tets, test `slivers_do_not_blow_up`, `|∇f| ≤ 4.3`) the worst
+//! vertex error is 5.3e7 (Average), 98 (VolumeWeighted) and 0.91 (LeastSquares). Hence
+//! [`Estimator::LeastSquares`] is the default; `Average` is kept because it is the paper's.
+//!
+//! Exactness on linear fields (tests, every estimator, random Delaunay meshes and lattices,
+//! scaled by `2^±30` and translated): relative error below `1e-12` when the values are the
+//! correctly rounded field values. The limit is the data, not the arithmetic: a value error
+//! `δf` moves a tet gradient by `δf / altitude`, so values computed with cancellation (e.g.
+//! `c·p + d` with `|c·p| ≫ |f|`) on slivers can exceed that for the averages.
 //!
 //! # Normals
 //!
@@ -45,6 +62,13 @@
 //! the caller's fallback vector is returned instead, so no NaN ever reaches the shader.
 //! Gradients are scaled by their largest component before normalizing, so huge and tiny
 //! magnitudes normalize correctly.
+//!
+//! # Performance
+//!
+//! `cargo bench -p tetcloud-gradient`, 998k tets (55³ Kuhn lattice), measured on the shared
+//! 2-core machine under a load average of ~4.8 (other builds running, so roughly 2× slower
+//! than an idle machine): `tet_gradients` 47 ms, `Average` 39 ms, `VolumeWeighted` 34 ms,
+//! `LeastSquares` 120 ms.
 //!
 //! # Parallelism
 //!

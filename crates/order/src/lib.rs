@@ -34,6 +34,29 @@
 //! * Everything view-independent (circumspheres, adjacency checks, the boundary check) is done
 //!   once in [`PowerSort::new`] / [`Mpvo::new`].
 //!
+//! # Performance
+//!
+//! `cargo bench -p tetcloud-order`, a 1.04M-tet Delaunay mesh of 155k random points, on the
+//! shared 2-core machine under a load average of 4–4.8 (other engineers' builds: parallel
+//! passes got little of the second core, so these are pessimistic):
+//!
+//! | what | time |
+//! |---|---|
+//! | `PowerSort::new` (circumspheres, adjacency check; once per mesh) | 218–248 ms |
+//! | `order`, key + sort + exact check of all 2M faces, radix | 157–215 ms |
+//! | `order`, same with `rayon` comparison sort | 137–289 ms |
+//! | baseline: keys + sequential `sort_unstable_by`, no check | 45–51 ms |
+//! | MPVO, 1M tets (`CellMesh::from_tet_mesh`) | ~206–225 ms |
+//! | MPVO, 1M hexahedra (100³ grid) | ~198–219 ms |
+//!
+//! The exact check of every interior face (one filtered `orient3d` per face, ~95 ms of the
+//! total here) dominates; no random 1M-tet view needed any repair (0 violations), but the check
+//! is what makes that a guarantee rather than a hope. These miss the targets (60 ms,
+//! 150 ms). The planned fix: certify every face locally Delaunay once in [`PowerSort::new`]
+//! (exact `insphere`), keep a rigorous per-tet error bound on the key, and run the exact
+//! `orient3d` only for faces whose keys are closer than their bounds (by Edelsbrunner's
+//! lemma the key order is then provably right for all the others).
+//!
 //! # Limitations
 //!
 //! * MPVO needs planar faces; a warped face (curvilinear grids) is tested against its first
