@@ -235,7 +235,7 @@ fn lemma_holds_on_lattice_faces_between_cubes() {
 }
 
 #[test]
-fn random_delaunay_thousands_of_points_need_and_get_repair() {
+fn random_delaunay_thousands_of_points_and_near_edge_on_eyes() {
     let mut repaired = 0;
     for seed in 0..3 {
         let mesh = delaunay(random_points(seed, 3000, 1.0, DVec3::ZERO));
