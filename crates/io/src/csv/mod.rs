@@ -9,7 +9,9 @@
 //!   outside double quotes (in that order of preference); otherwise runs of whitespace.
 //!   [`CsvOptions::delimiter`] overrides the guess. Spaces around fields are trimmed.
 //! * **Comments and blank lines.** A line whose first non-blank character is `#` is a
-//!   comment. Comments and blank lines are skipped anywhere, and still count for line numbers.
+//!   comment. Comments, blank lines and lines of blank cells only (`,,,`, as spreadsheets
+//!   export) are skipped anywhere, and still count for line numbers. Only `\n` ends a line (a
+//!   `\r` before it is trimmed with the field).
 //! * **Quotes.** A field may be enclosed in double quotes, with `""` standing for a quote
 //!   inside it (RFC 4180). A leading UTF-8 byte-order mark is ignored.
 //! * **Coordinate columns.** Given by name ([`CsvOptions::x`] etc.: an exact match, else the
@@ -39,10 +41,14 @@
 //!
 //! # Speed
 //!
-//! The file is read into memory in one go; the `csv` crate's `ByteRecord` reader splits
-//! delimited text (reusing one record, so no allocation per row) and only the four used cells
-//! are converted, with `f64::from_str` (an Eisel–Lemire parser). See
-//! `benches/load_csv.rs` for the 1M-row measurement.
+//! The file is read into memory in one go. Delimited text without any `"` is split by a
+//! one-pass byte loop into borrowed field ranges; text with quotes goes through the `csv`
+//! crate's `ByteRecord` reader (one reused record, so no allocation per row). A test checks
+//! that both give identical results and errors. Only the four used cells are converted, with
+//! `f64::from_str` (Eisel–Lemire; correctly rounded, so 17 significant digits round-trip).
+//! Exact duplicates are found with an open-addressing table of row numbers. `benches/load_csv.rs`
+//! measures 1M rows of `x,y,z,value` with 17 significant digits (80 MB): about 0.3 s on this
+//! project's 2-core machine when it is quiet, 0.5 s under a full load of parallel builds.
 
 mod columns;
 mod error;

@@ -726,6 +726,50 @@ fn a_point_joins_the_nearest_earlier_representative() {
     assert_eq!(c.values, [0.0, 7.0]);
 }
 
+// ---------------------------------------------------------------- cases found by the properties
+
+#[test]
+fn a_carriage_return_inside_a_line_is_not_a_line_break() {
+    // The csv crate's default would end the record at the `\r`; the fast path does not.
+    let e = err("x;y;z;v\n1;4\r;x;2\n");
+    assert!(
+        matches!(e, LoadError::NotANumber { ref text, .. } if text == "x"),
+        "{e:?}"
+    );
+    assert_eq!((e.line(), e.column()), (Some(2), Some(3)));
+}
+
+#[test]
+fn a_line_of_blank_cells_is_a_blank_line() {
+    let e = err("x\ty\tz\tv\n\t\n");
+    assert!(matches!(e, LoadError::NoDataRows { line: 1, .. }), "{e:?}");
+    let c = ok("x,y,z,v\n1,2,3,4\n,,,\n , ,\t, \n");
+    assert_eq!(c.len(), 1);
+}
+
+#[test]
+fn quoted_files_count_comment_lines_before_a_record() {
+    // The csv crate reports a record's position before the comments it skipped.
+    let e = err("\"x\",y,z,v\n# a\n# b\n1,oops,3,4\n");
+    assert_eq!((e.line(), e.column()), (Some(4), Some(2)), "{e}");
+}
+
+#[test]
+fn an_exact_duplicate_follows_its_first_occurrence_into_a_near_merge() {
+    // (2.1,3,1.1) joins (2.1,2,0) within 1.5; its exact repeat goes with it, although
+    // (0.7,3,1.1) would be nearer to the repeat.
+    let c = parse_opts(
+        "x,y,z,v\n2.1,2,0,0\n2.1,3,1.1,0\n0.7,3,1.1,0\n2.1,3,1.1,3\n",
+        &CsvOptions {
+            merge_tolerance: Some(1.5),
+            ..CsvOptions::default()
+        },
+    )
+    .expect("load");
+    assert_eq!(c.points, [p(2.1, 2.0, 0.0), p(0.7, 3.0, 1.1)]);
+    assert_eq!(c.values, [1.0, 0.0]);
+}
+
 // ---------------------------------------------------------------- properties
 
 /// The reference for merging: the rule of `merge.rs`, by brute force. Exact duplicates are
