@@ -33,6 +33,13 @@ use tetcloud_geom::{collinear, orient3d, DVec3, Orientation, TetMesh, NO_NEIGHBO
 use crate::tds::{BitSet, INFINITE};
 pub use validate::{check_delaunay, check_topology, ValidationError};
 
+/// Largest supported coordinate magnitude: the degree-5 `insphere` determinant of
+/// differences must not overflow.
+pub const MAX_COORDINATE: f64 = 1e30;
+/// Smallest supported non-zero coordinate magnitude: the predicates' products (and their
+/// rounding errors, which the exact stages track) must not underflow.
+pub const MIN_COORDINATE: f64 = 1e-30;
+
 /// Seed of the BRIO shuffle: the insertion order, and so the output, is reproducible.
 const BRIO_SEED: u64 = 0x7e7c_1044;
 
@@ -69,6 +76,14 @@ pub enum DelaunayError {
         /// z
         z: f64,
     },
+    /// A coordinate is outside the range where the exact predicates are exact.
+    #[error("point {index} has coordinate {value:e}, outside the supported range: non-zero coordinates must have magnitudes between {MIN_COORDINATE:e} and {MAX_COORDINATE:e} (rescale the data)")]
+    OutOfRange {
+        /// Index of the point in the input.
+        index: usize,
+        /// The offending coordinate.
+        value: f64,
+    },
     /// More points than 32-bit vertex ids can address.
     #[error("{count} points exceed the supported maximum of {max}")]
     TooManyPoints {
@@ -101,8 +116,9 @@ pub type Progress<'a> = &'a mut dyn FnMut(usize, usize);
 /// Tetrahedralizes `points` (3D Delaunay).
 ///
 /// # Errors
-/// [`DelaunayError`] for non-finite coordinates, fewer than four distinct points, or inputs
-/// that are all collinear or all coplanar.
+/// [`DelaunayError`] for non-finite coordinates, coordinates outside
+/// [`MIN_COORDINATE`]`..=`[`MAX_COORDINATE`] (zero is fine), fewer than four distinct points,
+/// or inputs that are all collinear or all coplanar.
 pub fn triangulate(points: Vec<DVec3>) -> Result<Triangulation, DelaunayError> {
     triangulate_with_progress(points, &mut |_, _| {})
 }
@@ -130,6 +146,14 @@ pub fn triangulate_with_progress(
             y: p.y,
             z: p.z,
         });
+    }
+    for (index, p) in points.iter().enumerate() {
+        for value in p.to_array() {
+            let m = value.abs();
+            if m != 0.0 && !(MIN_COORDINATE..=MAX_COORDINATE).contains(&m) {
+                return Err(DelaunayError::OutOfRange { index, value });
+            }
+        }
     }
     if n < 4 {
         return Err(DelaunayError::TooFewPoints { distinct: n });

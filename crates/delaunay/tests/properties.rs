@@ -197,7 +197,7 @@ proptest! {
 
     #[test]
     fn huge_tiny_and_translated_coordinates(n in 4usize..200, seed in any::<u64>(),
-            transform in prop_oneof![Just((1e-9, 0.0)), Just((1e9, 0.0)), Just((1.0, 1e6)), Just((1e-9, 1e-3))],
+            transform in prop_oneof![Just((1e-9, 0.0)), Just((1e9, 0.0)), Just((1.0, 1e6)), Just((1e-9, 1e-3)), Just((1e-25, 0.0)), Just((1e25, 0.0))],
             lattice_input in any::<bool>()) {
         let base = if lattice_input { lattice(4, 4, 3, 0.0, seed) } else { uniform(n, seed) };
         let (scale, shift) = transform;
@@ -270,6 +270,10 @@ fn degenerate_inputs_get_typed_errors() {
         e(bad),
         Some(DelaunayError::NonFinite { index: 7, .. })
     ));
+    let huge: Vec<DVec3> = uniform(10, 1).iter().map(|&p| p * 1e100).collect();
+    assert!(matches!(e(huge), Some(DelaunayError::OutOfRange { .. })));
+    let tiny: Vec<DVec3> = uniform(10, 1).iter().map(|&p| p * 1e-120).collect();
+    assert!(matches!(e(tiny), Some(DelaunayError::OutOfRange { .. })));
     let mut inf = uniform(10, 1);
     inf[2].z = f64::INFINITY;
     assert!(matches!(
