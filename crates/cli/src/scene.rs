@@ -292,7 +292,7 @@ pub fn default_transfer(
     let (min, max) = (sorted[0], sorted[sorted.len() - 1]);
     let mut lo = quantile(&sorted, 0.5).max(min + 0.05 * (max - min));
     let mut hi = max;
-    if !(hi > lo) {
+    if hi <= lo {
         // Constant (or nearly constant) data: one band around the value.
         let pad = max.abs().max(1.0) * 1e-6;
         lo = min - pad;

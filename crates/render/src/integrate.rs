@@ -52,6 +52,7 @@ impl Segment {
 /// assert!((seg.emitted[1] - (1.0 - (-3.0f64).exp())).abs() < 1e-15);
 /// ```
 #[must_use]
+#[inline]
 pub fn integrate_band(
     band: &Band,
     density_scale: f64,
@@ -61,9 +62,9 @@ pub fn integrate_band(
     f_b: f64,
 ) -> Segment {
     let rho_mean = 0.5 * (band.density_at(f_a) + band.density_at(f_b));
-    // Optical depth for σ = 1; `!(x > 0)` also catches NaN from a degenerate piece.
+    // Optical depth for σ = 1; a NaN from a degenerate piece is dropped too.
     let depth = density_scale * length * rho_mean.max(0.0);
-    if !(depth > 0.0) {
+    if depth.is_nan() || depth <= 0.0 {
         return Segment::EMPTY;
     }
     let color = match mode {
@@ -126,7 +127,20 @@ fn emit(c: f64, sigma: f64, depth: f64) -> (f64, f64) {
 /// assert!((seg.emitted[2] - t1 * (1.0 - t1)).abs() < 1e-15);
 /// ```
 #[must_use]
+#[inline]
 pub fn integrate_segment(tf: &TransferFunction, length: f64, f_in: f64, f_out: f64) -> Segment {
+    // Fast path: the whole segment inside one band (no split), the common case.
+    let (lo, hi) = if f_in <= f_out {
+        (f_in, f_out)
+    } else {
+        (f_out, f_in)
+    };
+    if let Some(k) = tf.band_index(lo) {
+        let band = &tf.bands()[k];
+        if hi < band.range[1] {
+            return integrate_band(band, tf.density_scale(), tf.mode(), length, f_in, f_out);
+        }
+    }
     let mut acc = Segment::EMPTY;
     for_each_piece(tf, length, f_in, f_out, |band, len, fa, fb| {
         let seg = integrate_band(

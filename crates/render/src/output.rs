@@ -48,7 +48,7 @@ impl Background {
             Background::Color(c) => c,
             Background::Checker { size } => {
                 let s = size.max(1);
-                let light = (i / s + j / s) % 2 == 0;
+                let light = (i / s + j / s).is_multiple_of(2);
                 // sRGB 0.8 and 0.55.
                 [if light { 0.604 } else { 0.263 }; 3]
             }

@@ -69,6 +69,7 @@ impl Affine {
 /// Per-frame camera constants in the form the rasterizer uses.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct View {
+    pub camera: Camera,
     pub perspective: bool,
     pub eye: DVec3,
     pub forward: DVec3,
@@ -85,6 +86,7 @@ impl View {
         let (du, u0) = camera.u_affine();
         let (dv, v0) = camera.v_affine();
         Self {
+            camera: *camera,
             perspective: camera.is_perspective(),
             eye: camera.eye(),
             forward: camera.forward(),
@@ -236,7 +238,14 @@ pub(crate) struct CellSetup {
     edge: [Affine; MAX_FACES],
     n_edge: usize,
     field: FieldSetup,
+    /// Projected vertices `(px, py)` for per-row spans; `n_proj = 0` when some vertex is not
+    /// in front of the eye (then the whole rectangle is scanned).
+    proj: [[f64; 2]; MAX_VERTS],
+    n_proj: usize,
 }
+
+/// The most vertices for which rows are narrowed to the projected hull.
+const MAX_VERTS: usize = 8;
 
 /// Why a cell cannot be prepared.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -265,7 +274,20 @@ impl CellSetup {
             edge: [Affine::default(); MAX_FACES],
             n_edge: 0,
             field: FieldSetup::General(mesh.cell_field(cell, values)),
+            proj: [[0.0; 2]; MAX_VERTS],
+            n_proj: 0,
         };
+        if verts.len() <= MAX_VERTS {
+            let mut ok = true;
+            for (k, &v) in verts.iter().enumerate() {
+                let c = view.camera.world_to_camera(points[v as usize]);
+                ok &= c.z > 0.0 || !view.perspective;
+                s.proj[k] = view.camera.camera_to_screen(c);
+            }
+            if ok {
+                s.n_proj = verts.len();
+            }
+        }
         let mut ids = [0u32; 16];
         for face in faces {
             let k = face.len().min(16);
@@ -360,8 +382,37 @@ pub(crate) fn scan_cell(
     let mut front_row = [0.0f64; MAX_FACES];
     let mut back_row = [0.0f64; MAX_FACES];
     let mut edge_row = [0.0f64; MAX_FACES];
+    let proj = &setup.proj[..setup.n_proj];
     for j in rect.y0..rect.y1 {
         let jf = f64::from(j);
+        let (mut x0, mut x1) = (rect.x0, rect.x1);
+        if !proj.is_empty() {
+            // The row's span over the projected hull (all vertex pairs: a superset of the
+            // edges), widened by a pixel; exact coverage is still decided per pixel below.
+            let y = jf + 0.5;
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for (a, pa) in proj.iter().enumerate() {
+                if pa[1] == y {
+                    lo = lo.min(pa[0]);
+                    hi = hi.max(pa[0]);
+                }
+                for pb in &proj[a + 1..] {
+                    if (pa[1] - y) * (pb[1] - y) < 0.0 {
+                        let x = pa[0] + (y - pa[1]) * (pb[0] - pa[0]) / (pb[1] - pa[1]);
+                        lo = lo.min(x);
+                        hi = hi.max(x);
+                    }
+                }
+            }
+            if lo > hi {
+                continue;
+            }
+            x0 = x0.max(((lo - 0.5).ceil() - 1.0).max(0.0) as u32);
+            x1 = x1.min(((hi - 0.5).floor() + 2.0).max(0.0) as u32);
+            if x0 >= x1 {
+                continue;
+            }
+        }
         for (r, a) in front_row.iter_mut().zip(front) {
             *r = a.row(jf);
         }
@@ -372,7 +423,7 @@ pub(crate) fn scan_cell(
             *r = a.row(jf);
         }
         let v = view.dv * jf + view.v0;
-        'pixel: for i in rect.x0..rect.x1 {
+        'pixel: for i in x0..x1 {
             let fi = f64::from(i);
             for (k, a) in edge.iter().enumerate() {
                 let x = edge_row[k] + a.di * fi;

@@ -150,7 +150,7 @@ fn eye_inside_the_hull() {
 struct LinearInBox;
 impl Field for LinearInBox {
     fn sample(&mut self, x: DVec3) -> Option<f64> {
-        (x.abs().max_element() <= 1.0).then(|| 0.3 * x.x - 0.2 * x.y + 0.35 * x.z + 0.7)
+        (x.abs().max_element() <= 1.0).then_some(0.3 * x.x - 0.2 * x.y + 0.35 * x.z + 0.7)
     }
     fn bounds(&self) -> (DVec3, DVec3) {
         (DVec3::splat(-1.0), DVec3::splat(1.0))
