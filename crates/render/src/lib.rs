@@ -16,6 +16,17 @@
 //! [`frame`] ties them together: [`render`] takes cells ([`ConvexCells`]: tetrahedra or
 //! boxes), vertex values, a front-to-back visibility order (however it was computed), a
 //! [`Camera`] and a [`TransferFunction`], and renders screen tiles in parallel.
+//!
+//! # Status
+//!
+//! * Exact mode only: the paper's faster approximate mode (interpolating `I` and `T` over
+//!   regions with the same front and back faces, §4) is not implemented.
+//! * Contour surfaces (§5–§6) are not rendered yet.
+//! * Performance (2 shared cores, heavily loaded, so upper bounds): the paper scene (torus on
+//!   a 17³ lattice, 24,576 Delaunay tets, 500×500, 2.6M fragments) takes about 0.14 s per frame
+//!   in `benches/render.rs`; a 1M-tet random Delaunay mesh at 1024² about 3.6 s. The inner
+//!   loop is scalar f64; the targets (10–25 ms, < 1 s) need the f32 SIMD span kernel and
+//!   cheaper per-tile cell setup that are still to do.
 
 pub mod camera;
 pub mod cells;
