@@ -16,7 +16,7 @@
 //! through `a, b, c` and a point moving off to infinity, and no flat tetrahedron is made.
 
 use tetcloud_geom::DVec3;
-use tetcloud_geom::{insphere, orient3d, resolve_cospherical, Orientation, SphereSide};
+use tetcloud_geom::{insphere, orient3d, Orientation, SphereSide};
 
 use crate::sort::SplitMix64;
 use crate::tds::{BitSet, Cell, Tds, INFINITE};
@@ -44,8 +44,6 @@ const EMPTY_KEY: u64 = u64::MAX;
 /// Incremental Delaunay construction over points in insertion order.
 pub(crate) struct Builder<'a> {
     pts: &'a [DVec3],
-    /// Symbolic-perturbation priority of each vertex (its index in the input).
-    rank: &'a [u32],
     pub(crate) tds: Tds,
     in_cavity: BitSet,
     outside: BitSet,
@@ -65,7 +63,7 @@ pub(crate) struct Builder<'a> {
 impl<'a> Builder<'a> {
     /// Starts from the non-flat tetrahedron of vertices 0..4 and its four infinite
     /// neighbours. The caller guarantees that vertices 0..4 are not coplanar.
-    pub(crate) fn new(pts: &'a [DVec3], rank: &'a [u32], expected_cells: usize) -> Self {
+    pub(crate) fn new(pts: &'a [DVec3], expected_cells: usize) -> Self {
         let mut first = [0u32, 1, 2, 3];
         if orient3d(pts[0], pts[1], pts[2], pts[3]) == Orientation::Negative {
             first.swap(0, 1);
@@ -91,7 +89,6 @@ impl<'a> Builder<'a> {
         link_by_faces(&mut tds);
         Builder {
             pts,
-            rank,
             tds,
             in_cavity: BitSet::default(),
             outside: BitSet::default(),
@@ -167,12 +164,12 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// Whether `p` (vertex `v`) is in conflict with cell `t`.
+    /// Whether `p` is in conflict with cell `t`.
     #[inline]
-    fn in_conflict(&self, t: u32, p: DVec3, v: u32) -> bool {
+    fn in_conflict(&self, t: u32, p: DVec3) -> bool {
         let tv = self.tds.cells[t as usize].v;
         match tv.iter().position(|&w| w == INFINITE) {
-            None => self.finite_conflict(t, p, v),
+            None => self.finite_conflict(t, p),
             Some(k) => {
                 let mut q = [p; 4];
                 for s in 0..4 {
@@ -183,26 +180,25 @@ impl<'a> Builder<'a> {
                 match orient3d(q[0], q[1], q[2], q[3]) {
                     Orientation::Positive => true,
                     Orientation::Negative => false,
-                    Orientation::Zero => {
-                        self.finite_conflict(self.tds.cells[t as usize].n[k], p, v)
-                    }
+                    Orientation::Zero => self.finite_conflict(self.tds.cells[t as usize].n[k], p),
                 }
             }
         }
     }
 
     #[inline]
-    fn finite_conflict(&self, t: u32, p: DVec3, v: u32) -> bool {
+    fn finite_conflict(&self, t: u32, p: DVec3) -> bool {
         let tv = self.tds.cells[t as usize].v;
         let q = tv.map(|w| self.point(w));
         match insphere(q[0], q[1], q[2], q[3], p) {
             SphereSide::Inside => true,
             SphereSide::Outside => false,
-            SphereSide::On => {
-                let r = |w: u32| self.rank[w as usize];
-                let rank = [r(tv[0]), r(tv[1]), r(tv[2]), r(tv[3]), r(v)];
-                resolve_cospherical([q[0], q[1], q[2], q[3], p], rank) == SphereSide::Inside
-            }
+            // Simulation of Simplicity with insertion order as rank: the point being inserted
+            // has the highest rank, so its lifted coordinate carries the most significant
+            // perturbation, upwards, and the perturbed answer is always "outside"
+            // (`insphere_sos` with `p` ranked last; its deciding cofactor is the cell's own
+            // positive orientation). No determinant needs evaluating.
+            SphereSide::On => false,
         }
     }
 
@@ -221,7 +217,7 @@ impl<'a> Builder<'a> {
                     continue;
                 }
                 if !self.outside.contains(n) {
-                    if self.in_conflict(n, p, v) {
+                    if self.in_conflict(n, p) {
                         self.in_cavity.insert(n);
                         self.cavity.push(n);
                         self.stack.push(n);

@@ -1,9 +1,12 @@
 //! 3D Delaunay tetrahedralization of scattered points.
 //!
-//! Bowyer–Watson insertion ([`insert`](crate) module docs) on the exact, filtered predicates of
-//! `tetcloud-geom`, with Simulation of Simplicity by input index, so that cospherical and
-//! coplanar inputs — lattices above all, the main case of Max, Hanrahan & Crawfis (1990) —
-//! get a valid Delaunay tetrahedralization that does not depend on insertion order. Points are
+//! Bowyer–Watson insertion on the exact, filtered predicates of `tetcloud-geom`, with
+//! Simulation of Simplicity by insertion rank, so that cospherical and coplanar inputs —
+//! lattices above all, the main case of Max, Hanrahan & Crawfis (1990) — get a valid
+//! Delaunay tetrahedralization. Ranking by insertion makes the point being inserted the most
+//! perturbed one, which settles every exact cospherical tie without evaluating anything; the
+//! insertion order is seeded, so the output is reproducible. (In general position the output
+//! does not depend on the order at all.) Points are
 //! inserted in a BRIO order with Hilbert-sorted rounds ([`sort`]). The output is exactly the
 //! tetrahedralization of the convex hull: no super-tetrahedron, no flat cells; hull faces are
 //! marked with [`NO_NEIGHBOR`].
@@ -168,7 +171,7 @@ pub fn triangulate_with_progress(
     let t1 = Instant::now();
     // About 6.75 tetrahedra per point for uniform data, plus the hull's infinite cells; the
     // reserve is virtual memory until used.
-    let mut builder = insert::Builder::new(&sorted, &order, n * 7 + 64);
+    let mut builder = insert::Builder::new(&sorted, n * 7 + 64);
     let mut dup_of: Vec<(u32, u32)> = Vec::new();
     for v in 4..n as u32 {
         if let Some(w) = builder.insert(v) {
