@@ -39,9 +39,10 @@ pub use validate::{check_delaunay, check_topology, ValidationError};
 /// Largest supported coordinate magnitude: the degree-5 `insphere` determinant of
 /// differences must not overflow.
 pub const MAX_COORDINATE: f64 = 1e30;
-/// Smallest supported non-zero coordinate magnitude: the predicates' products (and their
-/// rounding errors, which the exact stages track) must not underflow.
-pub const MIN_COORDINATE: f64 = 1e-30;
+/// Smallest supported bounding-box side: below it the predicates' products (and the rounding
+/// errors the exact stages track) could underflow. Isolated tiny coordinates (a value of
+/// 1e-40 in unit-sized data) are fine.
+pub const MIN_EXTENT: f64 = 1e-30;
 
 /// Seed of the BRIO shuffle: the insertion order, and so the output, is reproducible.
 const BRIO_SEED: u64 = 0x7e7c_1044;
@@ -79,8 +80,14 @@ pub enum DelaunayError {
         /// z
         z: f64,
     },
-    /// A coordinate is outside the range where the exact predicates are exact.
-    #[error("point {index} has coordinate {value:e}, outside the supported range: non-zero coordinates must have magnitudes between {MIN_COORDINATE:e} and {MAX_COORDINATE:e} (rescale the data)")]
+    /// The points span so little space that the predicates' products would underflow.
+    #[error("the points span only {extent:e} (largest bounding-box side); at least {MIN_EXTENT:e} is supported (rescale the data)")]
+    TooSmall {
+        /// The largest side of the bounding box.
+        extent: f64,
+    },
+    /// A coordinate is too large for the exact predicates.
+    #[error("point {index} has coordinate {value:e}, beyond the supported magnitude {MAX_COORDINATE:e} (rescale the data)")]
     OutOfRange {
         /// Index of the point in the input.
         index: usize,
@@ -119,9 +126,9 @@ pub type Progress<'a> = &'a mut dyn FnMut(usize, usize);
 /// Tetrahedralizes `points` (3D Delaunay).
 ///
 /// # Errors
-/// [`DelaunayError`] for non-finite coordinates, coordinates outside
-/// [`MIN_COORDINATE`]`..=`[`MAX_COORDINATE`] (zero is fine), fewer than four distinct points,
-/// or inputs that are all collinear or all coplanar.
+/// [`DelaunayError`] for non-finite coordinates, coordinates beyond [`MAX_COORDINATE`], a
+/// bounding box smaller than [`MIN_EXTENT`], fewer than four distinct points, or inputs that
+/// are all collinear or all coplanar.
 pub fn triangulate(points: Vec<DVec3>) -> Result<Triangulation, DelaunayError> {
     triangulate_with_progress(points, &mut |_, _| {})
 }
@@ -150,12 +157,21 @@ pub fn triangulate_with_progress(
             z: p.z,
         });
     }
-    for (index, p) in points.iter().enumerate() {
-        for value in p.to_array() {
-            let m = value.abs();
-            if m != 0.0 && !(MIN_COORDINATE..=MAX_COORDINATE).contains(&m) {
-                return Err(DelaunayError::OutOfRange { index, value });
-            }
+    if let Some((index, value)) = points
+        .iter()
+        .enumerate()
+        .flat_map(|(i, p)| p.to_array().map(|c| (i, c)))
+        .find(|&(_, c)| c.abs() > MAX_COORDINATE)
+    {
+        return Err(DelaunayError::OutOfRange { index, value });
+    }
+    if n > 0 {
+        let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), &p| {
+            (lo.min(p), hi.max(p))
+        });
+        let extent = (hi - lo).max_element();
+        if extent > 0.0 && extent < MIN_EXTENT {
+            return Err(DelaunayError::TooSmall { extent });
         }
     }
     if n < 4 {

@@ -273,7 +273,11 @@ fn degenerate_inputs_get_typed_errors() {
     let huge: Vec<DVec3> = uniform(10, 1).iter().map(|&p| p * 1e100).collect();
     assert!(matches!(e(huge), Some(DelaunayError::OutOfRange { .. })));
     let tiny: Vec<DVec3> = uniform(10, 1).iter().map(|&p| p * 1e-120).collect();
-    assert!(matches!(e(tiny), Some(DelaunayError::OutOfRange { .. })));
+    assert!(matches!(e(tiny), Some(DelaunayError::TooSmall { .. })));
+    // An isolated tiny coordinate in unit-sized data is fine.
+    let mut near_zero = uniform(10, 1);
+    near_zero[3].x = 1e-200;
+    assert!(triangulate(near_zero).is_ok());
     let mut inf = uniform(10, 1);
     inf[2].z = f64::INFINITY;
     assert!(matches!(
