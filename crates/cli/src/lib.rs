@@ -9,6 +9,7 @@ pub mod input;
 mod mesh_cmd;
 pub mod progress;
 mod render_cmd;
+pub mod scene;
 
 /// Renders scattered 3D scalar data as a glowing density cloud with contour surfaces.
 #[derive(Parser, Debug)]

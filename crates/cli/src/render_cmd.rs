@@ -5,9 +5,7 @@
 //! tetrahedralization and the view-independent order setup (circumspheres) are timed
 //! separately.
 
-// The scene module lives next to this one (`src/scene.rs`).
-#[path = "scene.rs"]
-pub mod scene;
+use crate::scene;
 
 use std::io::Write;
 use std::path::PathBuf;
