@@ -18,9 +18,12 @@ use thiserror::Error;
 use crate::camera::Camera;
 use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
-use crate::integrate::integrate_segment;
+use crate::integrate::{integrate_segment, BandKernel};
 use crate::output::Image;
-use crate::raster::{scan_cell, screen_bounds, CellSetup, PixelRect, SetupError, View, MAX_FACES};
+use crate::raster::{
+    scan_cell, screen_bounds, CellSetup, Fragments, PixelRect, SetupError, TileScan, View,
+    MAX_FACES,
+};
 use crate::transfer::TransferFunction;
 
 /// Options of a frame.
@@ -235,6 +238,11 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
     stats.setup_seconds = start.elapsed().as_secs_f64();
 
     let tiles_start = Instant::now();
+    let kernels: Vec<Option<BandKernel>> = tf
+        .bands()
+        .iter()
+        .map(|b| BandKernel::new(b, tf.density_scale()))
+        .collect();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = bins.len();
     let results: Vec<(TileBuffer, u64)> = bins
@@ -248,7 +256,7 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
                 x1: ((t % tx + 1) * ts).min(width),
                 y1: ((t / tx + 1) * ts).min(height),
             };
-            let out = render_tile(mesh, values, cells, &view, tf, options, rect);
+            let out = render_tile(mesh, values, cells, &view, tf, &kernels, options, rect);
             if let Some(p) = progress {
                 let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 p.tiles_done(d, total);
@@ -326,24 +334,30 @@ fn validate<M: ConvexCells + ?Sized>(
     Ok(())
 }
 
-/// Renders one tile: its cells in order, each scan converted inside the tile.
+/// Renders one tile: its cells in order, each scan converted inside the tile into a batch of
+/// fragments, integrated (vectorized when the cell lies in one grey band) and composited.
+#[allow(clippy::too_many_arguments)]
 fn render_tile<M: ConvexCells + ?Sized>(
     mesh: &M,
     values: &[f64],
     cells: &[(u32, PixelRect)],
     view: &View,
     tf: &TransferFunction,
+    kernels: &[Option<BandKernel>],
     options: &RenderOptions,
     tile: PixelRect,
 ) -> (TileBuffer, u64) {
-    let tw = (tile.x1 - tile.x0) as usize;
-    let mut buf = TileBuffer::new(tw * (tile.y1 - tile.y0) as usize);
+    let mut scan = TileScan::new(view, tile);
+    let npix = scan.num_pixels();
+    let mut buf = TileBuffer::new(npix);
+    let mut frags = Fragments::new(npix);
+    let mut em1 = vec![0.0f64; npix];
     let mode = options.compositing;
     let thr = match mode {
         Compositing::FrontToBack => options.termination,
         Compositing::BackToFront => 0.0,
     };
-    let mut frags = 0u64;
+    let mut total = 0u64;
     let mut one = |buf: &mut TileBuffer, &(c, r): &(u32, PixelRect)| {
         let Some(rect) = r.intersect(&tile) else {
             return;
@@ -352,15 +366,48 @@ fn render_tile<M: ConvexCells + ?Sized>(
             Ok(s) => s,
             Err(SetupError::TooManyFaces(_)) => return, // rejected by validate()
         };
-        scan_cell(&setup, view, rect, |i, j, len, f_in, f_out| {
-            let p = (j - tile.y0) as usize * tw + (i - tile.x0) as usize;
-            if thr > 0.0 && !buf.is_live(p, thr) {
-                return;
+        scan_cell(
+            &setup,
+            view,
+            rect,
+            &mut scan,
+            |p| thr <= 0.0 || buf.is_live(p, thr),
+            &mut frags,
+        );
+        let n = frags.count;
+        total += n as u64;
+        // The first band with a batch kernel that the cell's value range meets. Fragments
+        // that lie inside it (in the paper scene, all but those crossing a band boundary)
+        // take the batch kernel; the others are split by the general path.
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &v in mesh.cell_vertices(c as usize) {
+            lo = lo.min(values[v as usize]);
+            hi = hi.max(values[v as usize]);
+        }
+        let kernel = tf
+            .bands()
+            .iter()
+            .zip(kernels)
+            .find(|(b, k)| k.is_some() && b.range[0] <= hi && lo < b.range[1])
+            .and_then(|(_, k)| k.as_ref());
+        let (pix, len) = (&frags.pixel[..n], &frags.length[..n]);
+        let (f_in, f_out) = (&frags.f_in[..n], &frags.f_out[..n]);
+        if let Some(kern) = kernel {
+            kern.expm1_depths(len, f_in, f_out, &mut em1[..n]);
+            for q in 0..n {
+                let seg = if kern.contains(f_in[q], f_out[q]) {
+                    kern.segment(em1[q], tf.mode(), f_in[q], f_out[q])
+                } else {
+                    integrate_segment(tf, len[q], f_in[q], f_out[q])
+                };
+                buf.add(pix[q] as usize, &seg, mode, thr);
             }
-            frags += 1;
-            let seg = integrate_segment(tf, len, f_in, f_out);
-            buf.add(p, &seg, mode, thr);
-        });
+        } else {
+            for q in 0..n {
+                let seg = integrate_segment(tf, len[q], f_in[q], f_out[q]);
+                buf.add(pix[q] as usize, &seg, mode, thr);
+            }
+        }
     };
     match mode {
         Compositing::FrontToBack => {
@@ -373,5 +420,5 @@ fn render_tile<M: ConvexCells + ?Sized>(
         }
         Compositing::BackToFront => cells.iter().rev().for_each(|cell| one(&mut buf, cell)),
     }
-    (buf, frags)
+    (buf, total)
 }

@@ -90,7 +90,7 @@ pub fn integrate_band(
                 };
             }
             // One transcendental call for all three channels.
-            let em1 = (-sigma * depth).exp_m1(); // T − 1
+            let em1 = expm1_nonpositive(-sigma * depth); // T − 1
             let k = -em1 / sigma;
             Segment {
                 emitted: color.map(|c| c * k),
@@ -106,8 +106,127 @@ fn emit(c: f64, sigma: f64, depth: f64) -> (f64, f64) {
     if sigma == 0.0 {
         return (c * depth, 1.0);
     }
-    let em1 = (-sigma * depth).exp_m1();
+    let em1 = expm1_nonpositive(-sigma * depth);
     (-em1 * c / sigma, 1.0 + em1)
+}
+
+/// `e^x − 1` for `x ≤ 0` (and `−∞`), to within 2 ulp of `f64::exp_m1`, without a libm call
+/// and without branches, so that loops over many fragments vectorize.
+///
+/// Cody–Waite reduction `x = k·ln 2 + r`, `|r| ≤ ln 2 / 2`, a degree-13 Taylor polynomial for
+/// `e^r − 1` (truncation below 2e-17 relative), then `e^x − 1 = 2^k·(e^r − 1) + (2^k − 1)`,
+/// which is exact in its last step for `k = 0` (so tiny optical depths keep full relative
+/// accuracy, as with `expm1`). Below `x = −40`, `e^x < 5e-18` is below half an ulp of 1 and
+/// the result is `−1` either way; NaN also gives `−1` (callers drop NaN depths first).
+#[must_use]
+#[inline]
+pub(crate) fn expm1_nonpositive(x: f64) -> f64 {
+    // fdlibm's split of ln 2: LN2_HI has 32 trailing zero bits, so k·LN2_HI is exact.
+    const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
+    const INV_LN2: f64 = std::f64::consts::LOG2_E;
+    // Adding 1.5·2^52 rounds to an integer held in the low mantissa bits.
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let x = x.max(-40.0);
+    let t = x * INV_LN2 + ROUND;
+    let k = t - ROUND;
+    let r = (x - k * LN2_HI) - k * LN2_LO;
+    // 1/n! for n = 13 down to 2.
+    const C: [f64; 12] = [
+        1.0 / 6_227_020_800.0,
+        1.0 / 479_001_600.0,
+        1.0 / 39_916_800.0,
+        1.0 / 3_628_800.0,
+        1.0 / 362_880.0,
+        1.0 / 40_320.0,
+        1.0 / 5_040.0,
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+    ];
+    let mut q = C[0];
+    for &c in &C[1..] {
+        q = q * r + c;
+    }
+    let p = r + (r * r) * q;
+    // 2^k from the integer in t's low bits (k ∈ [−58, 0], so the exponent stays normal).
+    let k_bits = t.to_bits().wrapping_sub(ROUND.to_bits());
+    let scale = f64::from_bits(k_bits.wrapping_add(1023) << 52);
+    scale * p + (scale - 1.0)
+}
+
+/// A band prepared for integrating many fragments at once (the grey-σ case, `σ > 0`): the
+/// density as `ρ(f) = ρ_lo + (ρ_hi − ρ_lo)·(f − f_lo)·(1/(f_hi − f_lo))` and the optical-depth
+/// factor `s·σ`, so that a batch of fragments costs a few multiply-adds and one branch-free
+/// [`expm1_nonpositive`] each.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BandKernel {
+    band: Band,
+    inv_width: f64,
+    density_step: f64,
+    /// `s·σ`.
+    depth_scale: f64,
+    inv_sigma: f64,
+}
+
+impl BandKernel {
+    /// The kernel of `band`, or `None` when it needs the general path (per-channel or zero σ).
+    pub fn new(band: &Band, density_scale: f64) -> Option<Self> {
+        let sigma = match band.sigma {
+            None => 1.0,
+            Some(s) if s[0] == s[1] && s[1] == s[2] && s[0] > 0.0 => s[0],
+            Some(_) => return None,
+        };
+        Some(Self {
+            band: *band,
+            inv_width: 1.0 / (band.range[1] - band.range[0]),
+            density_step: band.density[1] - band.density[0],
+            depth_scale: density_scale * sigma,
+            inv_sigma: 1.0 / sigma,
+        })
+    }
+
+    /// Whether a piece with `f` running from `f_a` to `f_b` lies inside the band (so it is
+    /// not split), exactly as [`integrate_segment`] decides.
+    #[inline]
+    pub fn contains(&self, f_a: f64, f_b: f64) -> bool {
+        let (lo, hi) = if f_a <= f_b { (f_a, f_b) } else { (f_b, f_a) };
+        lo >= self.band.range[0] && hi < self.band.range[1]
+    }
+
+    /// `T − 1 = expm1(−s·σ·L·ρ̄)` for each fragment (`0` for degenerate ones, as in
+    /// [`integrate_band`]); a loop without branches or calls, so it vectorizes.
+    pub fn expm1_depths(&self, length: &[f64], f_a: &[f64], f_b: &[f64], out: &mut [f64]) {
+        let (lo, inv, r0, dr) = (
+            self.band.range[0],
+            self.inv_width,
+            self.band.density[0],
+            self.density_step,
+        );
+        for (((o, &len), &fa), &fb) in out.iter_mut().zip(length).zip(f_a).zip(f_b) {
+            let rho_mean = r0 + dr * ((0.5 * (fa + fb) - lo) * inv);
+            let depth = self.depth_scale * len * rho_mean.max(0.0);
+            // NaN (a degenerate piece) and non-positive depths give an empty piece.
+            let depth = if depth > 0.0 { depth } else { 0.0 };
+            *o = expm1_nonpositive(-depth);
+        }
+    }
+
+    /// The piece's segment from its `T − 1`.
+    #[inline]
+    pub fn segment(&self, em1: f64, mode: ColorMode, f_a: f64, f_b: f64) -> Segment {
+        let color = match mode {
+            ColorMode::Constant => self.band.color,
+            ColorMode::Mixture => self.band.color_at(0.5 * (f_a + f_b)),
+        };
+        let k = -em1 * self.inv_sigma;
+        Segment {
+            emitted: color.map(|c| c * k),
+            transmittance: [1.0 + em1; 3],
+        }
+    }
 }
 
 /// Integrates a ray segment of world length `length` on which `f` runs linearly from `f_in`
@@ -159,6 +278,37 @@ pub fn integrate_segment(tf: &TransferFunction, length: f64, f_in: f64, f_out: f
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fast_expm1_matches_libm() {
+        let mut worst = 0.0f64;
+        let mut check = |x: f64| {
+            let (a, b) = (expm1_nonpositive(x), x.exp_m1());
+            let ulp = (b.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
+            worst = worst.max((a - b).abs() / ulp);
+        };
+        for k in 0..200_000 {
+            check(-40.0 * f64::from(k) / 200_000.0);
+        }
+        for e in -300..2 {
+            for m in [1.0, 1.7, 3.3, 7.9] {
+                check(-m * 10f64.powi(e));
+            }
+        }
+        for x in [
+            0.0,
+            -0.0,
+            -f64::MIN_POSITIVE,
+            -0.346_573_590_279_972_6,
+            -std::f64::consts::LN_2,
+        ] {
+            check(x);
+        }
+        assert!(worst <= 2.0, "worst error {worst} ulp");
+        assert_eq!(expm1_nonpositive(f64::NEG_INFINITY), -1.0);
+        assert_eq!(expm1_nonpositive(-1e300), -1.0);
+        assert_eq!(expm1_nonpositive(-0.0), 0.0);
+    }
 
     /// Classical RK4 on the ODE `dτ/dt = s·σ·ρ(t)`, `dI/dt = C·s·ρ(t)·exp(−τ)`, where `ρ` is
     /// evaluated through the band's own density function at `f(t)`.

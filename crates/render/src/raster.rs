@@ -367,22 +367,106 @@ impl CellSetup {
     }
 }
 
-/// Calls `frag(i, j, length, f_in, f_out)` for every pixel of `rect` whose ray crosses the
-/// cell, with the world length inside and `f` at the entry and the exit.
+/// Per-tile constants and scratch rows of the span kernel ([`scan_cell`]).
+#[derive(Clone, Debug)]
+pub(crate) struct TileScan {
+    /// The tile.
+    rect: PixelRect,
+    /// Tile width.
+    tw: usize,
+    /// Column index of each tile column, as `f64`.
+    cols: Vec<f64>,
+    /// Perspective: `k_ij = |forward + u·right + v·true_up|` per tile pixel (row-major).
+    k: Vec<f64>,
+    /// Entry (`w_in` or `t_in`) per column of the current row, then `τ_in`.
+    entry: Vec<f64>,
+    /// Exit (`w_out` or `t_out`) per column of the current row, then `τ_out`.
+    exit: Vec<f64>,
+    /// Coverage per column of the current row.
+    covered: Vec<bool>,
+}
+
+impl TileScan {
+    pub fn new(view: &View, rect: PixelRect) -> Self {
+        let tw = (rect.x1 - rect.x0) as usize;
+        let th = (rect.y1 - rect.y0) as usize;
+        let cols: Vec<f64> = (rect.x0..rect.x1).map(f64::from).collect();
+        let mut k = Vec::new();
+        if view.perspective {
+            k.reserve(tw * th);
+            for j in rect.y0..rect.y1 {
+                let v = view.dv * f64::from(j) + view.v0;
+                for &fi in &cols {
+                    let u = view.du * fi + view.u0;
+                    k.push((1.0 + u * u + v * v).sqrt());
+                }
+            }
+        }
+        Self {
+            rect,
+            tw,
+            cols,
+            k,
+            entry: vec![0.0; tw],
+            exit: vec![0.0; tw],
+            covered: vec![false; tw],
+        }
+    }
+
+    /// Pixels in the tile.
+    pub fn num_pixels(&self) -> usize {
+        self.tw * (self.rect.y1 - self.rect.y0) as usize
+    }
+}
+
+/// The fragments of one cell in one tile, as parallel arrays: tile-local pixel index, world
+/// length inside the cell and `f` at the entry and the exit.
+#[derive(Clone, Debug)]
+pub(crate) struct Fragments {
+    pub count: usize,
+    pub pixel: Vec<u32>,
+    pub length: Vec<f64>,
+    pub f_in: Vec<f64>,
+    pub f_out: Vec<f64>,
+}
+
+impl Fragments {
+    /// Room for one fragment per pixel of a tile of `n` pixels.
+    pub fn new(n: usize) -> Self {
+        Self {
+            count: 0,
+            pixel: vec![0; n],
+            length: vec![0.0; n],
+            f_in: vec![0.0; n],
+            f_out: vec![0.0; n],
+        }
+    }
+}
+
+/// Fills `out` with every pixel of `rect` (inside the tile of `scan`) whose ray crosses the
+/// cell and for which `live(tile-local pixel)` holds: the world length inside and `f` at the
+/// entry and the exit.
+///
+/// Each row is done in passes over its span: one pass per face plane (faces outer, pixels
+/// inner, so the passes vectorize), one for the reciprocals, then a branch-free compaction.
+/// Every pixel's arithmetic is exactly that of the per-pixel formulation in the module doc,
+/// in the same order, so shared faces still agree bit for bit.
 #[inline]
 pub(crate) fn scan_cell(
     setup: &CellSetup,
     view: &View,
     rect: PixelRect,
-    mut frag: impl FnMut(u32, u32, f64, f64, f64),
+    scan: &mut TileScan,
+    live: impl Fn(usize) -> bool,
+    out: &mut Fragments,
 ) {
     let front = &setup.front[..setup.n_front];
     let back = &setup.back[..setup.n_back];
     let edge = &setup.edge[..setup.n_edge];
-    let mut front_row = [0.0f64; MAX_FACES];
-    let mut back_row = [0.0f64; MAX_FACES];
-    let mut edge_row = [0.0f64; MAX_FACES];
     let proj = &setup.proj[..setup.n_proj];
+    let tile = scan.rect;
+    let tw = scan.tw;
+    let mut count = 0usize;
     for j in rect.y0..rect.y1 {
         let jf = f64::from(j);
         let (mut x0, mut x1) = (rect.x0, rect.x1);
@@ -413,68 +497,102 @@ pub(crate) fn scan_cell(
                 continue;
             }
         }
-        for (r, a) in front_row.iter_mut().zip(front) {
-            *r = a.row(jf);
+        let n = (x1 - x0) as usize;
+        let off = (x0 - tile.x0) as usize;
+        let row_base = (j - tile.y0) as usize * tw + off;
+        let cols = &scan.cols[off..off + n];
+        let entry = &mut scan.entry[..n];
+        let exit = &mut scan.exit[..n];
+        let covered = &mut scan.covered[..n];
+        covered.fill(true);
+        for a in edge {
+            let (row, di) = (a.row(jf), a.di);
+            // Exactly on the plane: decide as for the pixel nudged by (+ε, +ε²).
+            let tie = a.di < 0.0 || (a.di == 0.0 && a.dj < 0.0);
+            for (c, &fi) in covered.iter_mut().zip(cols) {
+                let x = row + di * fi;
+                *c &= x < 0.0 || (x == 0.0 && tie);
+            }
         }
-        for (r, a) in back_row.iter_mut().zip(back) {
-            *r = a.row(jf);
-        }
-        for (r, a) in edge_row.iter_mut().zip(edge) {
-            *r = a.row(jf);
-        }
-        let v = view.dv * jf + view.v0;
-        'pixel: for i in x0..x1 {
-            let fi = f64::from(i);
-            for (k, a) in edge.iter().enumerate() {
-                let x = edge_row[k] + a.di * fi;
-                // Exactly on the plane: decide as for the pixel nudged by (+ε, +ε²).
-                if !(x < 0.0 || (x == 0.0 && (a.di < 0.0 || (a.di == 0.0 && a.dj < 0.0)))) {
-                    continue 'pixel;
+        // Entry and exit by planes; the starting values are the identities of min / max
+        // (perspective: `w_in = min w`, `w_out = max(0, max w)`; orthographic:
+        // `t_in = max(0, max t)`, `t_out = min t`).
+        let (entry_init, exit_init) = if view.perspective {
+            (f64::INFINITY, 0.0)
+        } else {
+            (0.0, f64::INFINITY)
+        };
+        entry.fill(entry_init);
+        exit.fill(exit_init);
+        for a in front {
+            let (row, di) = (a.row(jf), a.di);
+            if view.perspective {
+                for (e, &fi) in entry.iter_mut().zip(cols) {
+                    *e = e.min(row + di * fi);
+                }
+            } else {
+                for (e, &fi) in entry.iter_mut().zip(cols) {
+                    *e = e.max(row + di * fi);
                 }
             }
-            let u = view.du * fi + view.u0;
+        }
+        for a in back {
+            let (row, di) = (a.row(jf), a.di);
             if view.perspective {
-                let mut w_in = f64::INFINITY;
-                for (k, a) in front.iter().enumerate() {
-                    w_in = w_in.min(front_row[k] + a.di * fi);
+                for (e, &fi) in exit.iter_mut().zip(cols) {
+                    *e = e.max(row + di * fi);
                 }
-                let mut w_out = 0.0f64;
-                for (k, a) in back.iter().enumerate() {
-                    w_out = w_out.max(back_row[k] + a.di * fi);
+            } else {
+                for (e, &fi) in exit.iter_mut().zip(cols) {
+                    *e = e.min(row + di * fi);
                 }
-                if !(w_in > w_out && w_out > 0.0) {
-                    continue;
+            }
+        }
+        if view.perspective {
+            for ((c, e), x) in covered
+                .iter_mut()
+                .zip(entry.iter_mut())
+                .zip(exit.iter_mut())
+            {
+                *c &= *e > *x && *x > 0.0;
+                // τ = 1/w; a cell containing the eye has no front face, w_in = ∞, τ_in = 0.
+                *e = 1.0 / *e;
+                *x = 1.0 / *x;
+            }
+        } else {
+            for ((c, e), x) in covered.iter_mut().zip(entry.iter()).zip(exit.iter_mut()) {
+                *c &= *e < *x && *x < f64::INFINITY;
+                // Uncovered pixels are dropped below; keep their arithmetic finite.
+                if !*c {
+                    *x = *e;
                 }
-                let tau_in = if front.is_empty() { 0.0 } else { 1.0 / w_in };
-                let tau_out = 1.0 / w_out;
-                let k_ij = (1.0 + u * u + v * v).sqrt();
-                let len = k_ij * (tau_out - tau_in);
+            }
+        }
+        let v = view.dv * jf + view.v0;
+        for (q, &fi) in cols.iter().enumerate() {
+            let p = row_base + q;
+            let (t_in, t_out) = (entry[q], exit[q]);
+            let (len, f_in, f_out) = if view.perspective {
+                let len = scan.k[p] * (t_out - t_in);
                 let (f_in, f_out) = match &setup.field {
                     FieldSetup::Linear { fe, g } => {
                         let gg = g.row(jf) + g.di * fi;
-                        (fe.c + tau_in * gg, fe.c + tau_out * gg)
+                        (fe.c + t_in * gg, fe.c + t_out * gg)
                     }
                     FieldSetup::General(fld) => {
+                        if !covered[q] {
+                            continue;
+                        }
+                        let u = view.du * fi + view.u0;
                         let d = view.forward + u * view.right + v * view.up;
                         (
-                            fld.eval(view.eye + tau_in * d),
-                            fld.eval(view.eye + tau_out * d),
+                            fld.eval(view.eye + t_in * d),
+                            fld.eval(view.eye + t_out * d),
                         )
                     }
                 };
-                frag(i, j, len, f_in, f_out);
+                (len, f_in, f_out)
             } else {
-                let mut t_in = 0.0f64;
-                for (k, a) in front.iter().enumerate() {
-                    t_in = t_in.max(front_row[k] + a.di * fi);
-                }
-                let mut t_out = f64::INFINITY;
-                for (k, a) in back.iter().enumerate() {
-                    t_out = t_out.min(back_row[k] + a.di * fi);
-                }
-                if !(t_in < t_out && t_out < f64::INFINITY) {
-                    continue;
-                }
                 let len = t_out - t_in;
                 let (f_in, f_out) = match &setup.field {
                     FieldSetup::Linear { fe, g } => {
@@ -482,6 +600,10 @@ pub(crate) fn scan_cell(
                         (f0 + t_in * g.c, f0 + t_out * g.c)
                     }
                     FieldSetup::General(fld) => {
+                        if !covered[q] {
+                            continue;
+                        }
+                        let u = view.du * fi + view.u0;
                         let o = view.eye + u * view.right + v * view.up;
                         (
                             fld.eval(o + t_in * view.forward),
@@ -489,8 +611,15 @@ pub(crate) fn scan_cell(
                         )
                     }
                 };
-                frag(i, j, len, f_in, f_out);
-            }
+                (len, f_in, f_out)
+            };
+            // Branch-free compaction: always write, advance only for kept fragments.
+            out.pixel[count] = p as u32;
+            out.length[count] = len;
+            out.f_in[count] = f_in;
+            out.f_out[count] = f_out;
+            count += usize::from(covered[q] && live(p));
         }
     }
+    out.count = count;
 }
