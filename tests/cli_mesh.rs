@@ -11,7 +11,9 @@ fn tetcloud() -> Command {
 }
 
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data")
+        .join(name)
 }
 
 /// Rebuilds adjacency from the file's tets (by matching faces) so the validators can run on
@@ -32,7 +34,11 @@ fn mesh_from_file(points: Vec<tetcloud_geom::DVec3>, tets: Vec<[u32; 4]>) -> Tet
             }
         }
     }
-    TetMesh { points, tets, neighbors }
+    TetMesh {
+        points,
+        tets,
+        neighbors,
+    }
 }
 
 #[test]
@@ -41,13 +47,28 @@ fn mesh_writes_a_valid_delaunay_vtu_and_vtk() {
     for ext in ["vtu", "vtk"] {
         let out = dir.path().join(format!("torus.{ext}"));
         let status = tetcloud()
-            .args(["mesh", data("torus.csv").to_str().unwrap(), "--validate", "--timings", "-o"])
+            .args([
+                "mesh",
+                data("torus.csv").to_str().unwrap(),
+                "--validate",
+                "--timings",
+                "-o",
+            ])
             .arg(&out)
             .output()
             .unwrap();
-        assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
         let stdout = String::from_utf8_lossy(&status.stdout);
-        assert!(stdout.lines().any(|l| l.starts_with("triangulate: ") && l.ends_with(" s")), "{stdout}");
+        assert!(
+            stdout
+                .lines()
+                .any(|l| l.starts_with("triangulate: ") && l.ends_with(" s")),
+            "{stdout}"
+        );
         let grid = if ext == "vtu" {
             tetcloud_io::vtk::read_vtu(&out).unwrap()
         } else {
@@ -64,10 +85,18 @@ fn mesh_writes_a_valid_delaunay_vtu_and_vtk() {
 #[test]
 fn mesh_of_the_lattice_is_valid() {
     let out = tetcloud()
-        .args(["mesh", data("torus_lattice.csv").to_str().unwrap(), "--validate"])
+        .args([
+            "mesh",
+            data("torus_lattice.csv").to_str().unwrap(),
+            "--validate",
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(String::from_utf8_lossy(&out.stderr).contains("4913 points"));
 }
 
@@ -77,18 +106,31 @@ fn bad_input_names_file_line_and_column_and_leaves_no_output() {
     let csv = dir.path().join("bad.csv");
     std::fs::write(&csv, "x,y,z,v\n0,0,0,1\n1,0,0,2\n0,1,zero,3\n0,0,1,4\n").unwrap();
     let out_path = dir.path().join("out.vtu");
-    let out = tetcloud().args(["mesh", csv.to_str().unwrap(), "-o"]).arg(&out_path).output().unwrap();
+    let out = tetcloud()
+        .args(["mesh", csv.to_str().unwrap(), "-o"])
+        .arg(&out_path)
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("bad.csv:4:3:") && err.contains("\"zero\""), "{err}");
+    assert!(
+        err.contains("bad.csv:4:3:") && err.contains("\"zero\""),
+        "{err}"
+    );
     assert!(!out_path.exists());
     // Coplanar input: a typed error, not a panic.
     std::fs::write(&csv, "x,y,z,v\n0,0,0,1\n1,0,0,2\n0,1,0,3\n1,1,0,4\n").unwrap();
-    let out = tetcloud().args(["mesh", csv.to_str().unwrap()]).output().unwrap();
+    let out = tetcloud()
+        .args(["mesh", csv.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("plane"));
     // Unsupported output extension is refused before any work.
-    let out = tetcloud().args(["mesh", data("torus.csv").to_str().unwrap(), "-o", "x.stl"]).output().unwrap();
+    let out = tetcloud()
+        .args(["mesh", data("torus.csv").to_str().unwrap(), "-o", "x.stl"])
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains(".vtu or .vtk"));
 }
