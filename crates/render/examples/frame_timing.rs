@@ -82,7 +82,13 @@ fn main() {
         ColorMode::Constant,
     )
     .unwrap();
-    let opts = RenderOptions::default();
+    let mut opts = RenderOptions::default();
+    if let Some(ts) = std::env::var("TILE").ok().and_then(|s| s.parse().ok()) {
+        opts.tile_size = ts;
+    }
+    if runs == 0 {
+        return; // setup only: the baseline for instruction counts of one frame
+    }
     let (mut best, mut best_setup, mut best_tiles) = (f64::INFINITY, 0.0, 0.0);
     let mut last = None;
     for _ in 0..runs {

@@ -38,14 +38,14 @@ impl TileBuffer {
     }
 
     /// Whether pixel `p` still needs work.
-    #[inline]
+    #[inline(always)]
     pub fn is_live(&self, p: usize, threshold: f64) -> bool {
         let t = self.trans[p];
         t[0] >= threshold || t[1] >= threshold || t[2] >= threshold
     }
 
     /// Composites a segment into pixel `p`.
-    #[inline]
+    #[inline(always)]
     pub fn add(&mut self, p: usize, seg: &Segment, mode: Compositing, threshold: f64) {
         let (c, t) = (&mut self.color[p], &mut self.trans[p]);
         match mode {

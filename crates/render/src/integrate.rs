@@ -205,12 +205,14 @@ impl BandKernel {
             self.band.density[0],
             self.density_step,
         );
-        for (((o, &len), &fa), &fb) in out.iter_mut().zip(length).zip(f_a).zip(f_b) {
-            let rho_mean = r0 + dr * ((0.5 * (fa + fb) - lo) * inv);
-            let depth = self.depth_scale * len * rho_mean.max(0.0);
+        let n = out.len();
+        let (length, f_a, f_b) = (&length[..n], &f_a[..n], &f_b[..n]);
+        for i in 0..n {
+            let rho_mean = r0 + dr * ((0.5 * (f_a[i] + f_b[i]) - lo) * inv);
+            let depth = self.depth_scale * length[i] * rho_mean.max(0.0);
             // NaN (a degenerate piece) and non-positive depths give an empty piece.
             let depth = if depth > 0.0 { depth } else { 0.0 };
-            *o = expm1_nonpositive(-depth);
+            out[i] = expm1_nonpositive(-depth);
         }
     }
 
