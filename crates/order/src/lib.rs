@@ -73,6 +73,7 @@ mod cells;
 mod check;
 mod cycle;
 pub mod exact;
+mod key;
 pub mod mpvo;
 pub mod power;
 mod radix;

@@ -1,5 +1,5 @@
 //! The power sort (paper §7): key each tetrahedron by the power distance of the eye to its
-//! circumsphere, sort, then *check every interior face exactly and repair*.
+//! circumsphere, sort, then *check exactly every face the keys cannot vouch for, and repair*.
 //!
 //! # Keys
 //!
@@ -16,11 +16,34 @@
 //! secondary key: `p_A` and then `d·centroid` for orthographic views, the squared distance from
 //! the eye to the centroid for perspective ones, and finally the tet index.
 //!
+//! # Sorting
+//!
+//! Keys are quantized monotonically to 32 bits (linearly between the 0.1% and 99.9% quantiles
+//! of a fixed sample of the keys, saturating outside, so hull slivers' enormous keys do not
+//! squeeze the bulk together), packed with the tet index into one `u64` and radix sorted
+//! (module `radix`); runs of equal quantized keys are then re-sorted by the full comparison
+//! (primary key bits, secondary key, index). The result is exactly the order of that
+//! comparison, whatever the quantization, the algorithm or the number of threads.
+//!
+//! # Which faces are checked
+//!
+//! [`PowerSort::new`] certifies, with exact `orient3d` and `insphere`, that a face's neighbour
+//! lies on the far side and its far vertex is not strictly inside the tet's circumsphere. For
+//! such a face `g(V, A) − g(V, B)` is a non-negative multiple of `orient3d(face, V)`
+//! (Edelsbrunner's lemma, §7): the cell on the eye's side has the smaller *exact* key, with
+//! equality for every eye only when the two spheres coincide, and on the face's plane. Every
+//! key also carries a rigorous bound `B` on its rounding error, circumcentre included
+//! (module `key`). So when `|k̂_A − k̂_B| > B_A + B_B` the exact keys differ in the same
+//! order, the sort followed it, and the face is right without an exact test. All other faces
+//! — uncertified ones, cospherical ties, eyes on or within rounding of the face's plane — get
+//! the exact side test below. On a random 1M-tet mesh no face of a generic view needs one.
+//!
 //! # Why the result is exact anyway
 //!
 //! Keys are rounded and can tie; the contract is about exact plane sides. So after sorting,
-//! every interior face `(A, B)` is tested with the exact [`View::side_of`]. A face whose front
-//! cell sorted after its back cell is a *violation*. For each violation the positions
+//! every interior face `(A, B)` that the fast path above cannot vouch for is tested with the
+//! exact [`View::side_of`]. A face whose front cell sorted after its back cell is a
+//! *violation*. For each violation the positions
 //! `[pos(B), pos(A)]` form an interval; overlapping intervals are merged. Each merged interval
 //! is re-ordered by Kahn's algorithm on the exact face constraints among its own cells, with
 //! the sort position as priority (so nothing moves that need not). Every constraint between a
@@ -36,10 +59,11 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use rayon::prelude::*;
-use tetcloud_geom::{simplex::circumsphere, DVec3, Orientation, TetMesh, NO_NEIGHBOR};
+use tetcloud_geom::{insphere, orient3d, DVec3, Orientation, SphereSide, TetMesh, NO_NEIGHBOR};
 
 use crate::cycle::find_cycle;
-use crate::radix::{key_bits, sort_pairs, SortAlgorithm};
+use crate::key::{tet_key, KeyBound};
+use crate::radix::{item, key_bits, sort_items, SortAlgorithm};
 use crate::{Cycle, OrderError, SortDirection, View};
 
 /// Tets per parallel work item in the key and check passes.
@@ -71,6 +95,13 @@ pub struct PowerSort<'m> {
     centers: Vec<DVec3>,
     /// Power of `origin` with respect to each circumsphere.
     powers: Vec<f64>,
+    /// Rigorous bound on `‖centers[t] − (C − origin)‖∞` ([`crate::key`]).
+    center_errors: Vec<f64>,
+    /// Bit `i` of `exact_faces[t]`: face `i` of `t` (towards a higher-numbered neighbour) is
+    /// not certified by the lemma and is always tested exactly.
+    exact_faces: Vec<u8>,
+    /// `≥ ‖a − origin‖₁` for every vertex `a`.
+    h1: f64,
     algorithm: SortAlgorithm,
 }
 
@@ -92,11 +123,15 @@ pub struct OrderStats {
     pub intervals: usize,
     /// Cells inside those intervals.
     pub repaired_cells: usize,
+    /// Interior faces whose keys were too close (or whose face is not certified locally
+    /// Delaunay) to skip the exact side test.
+    pub exact_tests: usize,
 }
 
-/// Per-view keys: `bits[t]` is the primary key of tet `t`.
+/// Per-view keys: `keys[t] = [k̂, B]`, the computed primary key of tet `t` and a bound on its
+/// distance from the exact key.
 struct Keys<'a> {
-    bits: Vec<u64>,
+    keys: Vec<[f64; 2]>,
     sorter: &'a PowerSort<'a>,
     view: View,
 }
@@ -115,18 +150,31 @@ impl Keys<'_> {
     /// The total order the sort produces: primary bits, secondary key, index.
     fn cmp(&self, x: u32, y: u32) -> Ordering {
         let (xi, yi) = (x as usize, y as usize);
-        self.bits[xi].cmp(&self.bits[yi]).then_with(|| {
-            let (sx, sy) = (self.secondary(xi), self.secondary(yi));
-            sx.0.total_cmp(&sy.0)
-                .then(sx.1.total_cmp(&sy.1))
-                .then(x.cmp(&y))
-        })
+        key_bits(self.keys[xi][0])
+            .cmp(&key_bits(self.keys[yi][0]))
+            .then_with(|| {
+                let (sx, sy) = (self.secondary(xi), self.secondary(yi));
+                sx.0.total_cmp(&sy.0)
+                    .then(sx.1.total_cmp(&sy.1))
+                    .then(x.cmp(&y))
+            })
+    }
+
+    /// Whether the computed keys of `x` and `y` are provably in the exact keys' order, by
+    /// more than their combined error bounds (so the exact keys differ and the sort got the
+    /// pair right).
+    #[inline]
+    fn separated(&self, x: u32, y: u32) -> bool {
+        let ([kx, bx], [ky, by]) = (self.keys[x as usize], self.keys[y as usize]);
+        // Rounding is monotone: fl(|kx − ky|) > fl(bx + by) implies the exact inequality.
+        (kx - ky).abs() > bx + by
     }
 }
 
 impl<'m> PowerSort<'m> {
     /// Prepares `mesh`: checks vertex ids, finiteness, non-flat tets and symmetric adjacency,
-    /// and computes every circumsphere.
+    /// computes every circumsphere with its error bound, and certifies with exact predicates
+    /// which interior faces satisfy Edelsbrunner's lemma (see the module docs).
     pub fn new(mesh: &'m TetMesh) -> Result<Self, OrderError> {
         crate::check::check_tet_mesh(mesh)?;
         let (lo, hi) = mesh.points.iter().fold(
@@ -138,26 +186,44 @@ impl<'m> PowerSort<'m> {
         } else {
             (lo + hi) * 0.5
         };
-        let spheres: Result<Vec<(DVec3, f64)>, OrderError> = (0..mesh.num_tets())
-            .into_par_iter()
-            .map(|t| {
-                let p = mesh.tet_points(t);
-                let s = circumsphere(p).ok_or(OrderError::FlatTet { tet: t as u32 })?;
-                let c = s.center - origin;
-                let a = p[0] - origin;
-                let power = 2.0 * a.dot(c) - a.length_squared();
-                if !c.is_finite() || !power.is_finite() {
-                    return Err(OrderError::FlatTet { tet: t as u32 });
+        // ‖a − O‖₁ ≤ Σᵢ max(|loᵢ − Oᵢ|, |hiᵢ − Oᵢ|); the margin covers the roundings here
+        // and in fl(a − O).
+        let h1 = if mesh.points.is_empty() {
+            0.0
+        } else {
+            (lo - origin).abs().max((hi - origin).abs()).element_sum() * (1.0 + 1e-12)
+        };
+        let nt = mesh.num_tets();
+        let mut centers = vec![DVec3::ZERO; nt];
+        let mut powers = vec![0.0; nt];
+        let mut center_errors = vec![0.0; nt];
+        let mut exact_faces = vec![0u8; nt];
+        centers
+            .par_chunks_mut(CHUNK)
+            .zip(powers.par_chunks_mut(CHUNK))
+            .zip(center_errors.par_chunks_mut(CHUNK))
+            .zip(exact_faces.par_chunks_mut(CHUNK))
+            .enumerate()
+            .try_for_each(|(ci, (((cs, ps), es), fs))| {
+                for k in 0..cs.len() {
+                    let t = ci * CHUNK + k;
+                    let key = tet_key(mesh.tet_points(t), origin)
+                        .ok_or(OrderError::FlatTet { tet: t as u32 })?;
+                    cs[k] = key.center;
+                    ps[k] = key.power;
+                    es[k] = key.center_error;
+                    fs[k] = uncertified_faces(mesh, t);
                 }
-                Ok((c, power))
-            })
-            .collect();
-        let (centers, powers) = spheres?.into_iter().unzip();
+                Ok(())
+            })?;
         Ok(PowerSort {
             mesh,
             origin,
             centers,
             powers,
+            center_errors,
+            exact_faces,
+            h1,
             algorithm: SortAlgorithm::default(),
         })
     }
@@ -175,6 +241,16 @@ impl<'m> PowerSort<'m> {
         self.mesh
     }
 
+    /// Interior faces that [`PowerSort::new`] could not certify for the lemma (not locally
+    /// Delaunay, or folded); they are tested exactly in every view.
+    #[must_use]
+    pub fn uncertified_faces(&self) -> usize {
+        self.exact_faces
+            .par_iter()
+            .map(|m| m.count_ones() as usize)
+            .sum()
+    }
+
     /// A visibility order for `view`, exact with respect to every interior face (see the
     /// module docs). Errors on an invalid view, or with the cycle when the face constraints
     /// of a non-Delaunay mesh are cyclic.
@@ -184,11 +260,13 @@ impl<'m> PowerSort<'m> {
         direction: SortDirection,
     ) -> Result<VisibilityOrder, OrderError> {
         view.validate()?;
-        let keys = self.keys(view);
-        let mut cells = self.sorted(&keys);
-        let mut violations = self.violations(&keys, view);
+        let (keys, mut pairs) = self.keys(view);
+        let mut cells = self.sorted(&keys, &mut pairs);
+        drop(pairs);
+        let (mut violations, exact_tests) = self.violations(&keys, view);
         let mut stats = OrderStats {
             violations: violations.len(),
+            exact_tests,
             ..OrderStats::default()
         };
         if !violations.is_empty() {
@@ -202,57 +280,74 @@ impl<'m> PowerSort<'m> {
         Ok(VisibilityOrder { cells, stats })
     }
 
-    fn keys<'a>(&'a self, view: &View) -> Keys<'a> {
-        let mut bits = vec![0u64; self.centers.len()];
-        match *view {
+    /// Keys and their bounds, and the quantized `(key, index)` items to sort.
+    fn keys<'a>(&'a self, view: &View) -> (Keys<'a>, Vec<u64>) {
+        let n = self.centers.len();
+        let mut keys = vec![[0.0f64; 2]; n];
+        let (v2, bound, ortho) = match *view {
             View::Perspective { eye } => {
                 let v2 = 2.0 * (eye - self.origin);
-                bits.par_chunks_mut(CHUNK)
-                    .enumerate()
-                    .for_each(|(ci, out)| {
-                        let base = ci * CHUNK;
-                        let cs = &self.centers[base..base + out.len()];
-                        let ps = &self.powers[base..base + out.len()];
-                        for ((o, c), &p) in out.iter_mut().zip(cs).zip(ps) {
-                            *o = key_bits(p - v2.dot(*c));
-                        }
-                    });
+                (v2, KeyBound::perspective(v2, self.h1), None)
             }
-            View::Orthographic { direction } => {
-                bits.par_chunks_mut(CHUNK)
+            View::Orthographic { direction } => (
+                DVec3::ZERO,
+                KeyBound::orthographic(direction),
+                Some(direction),
+            ),
+        };
+        let key_of = |t: usize| match ortho {
+            Some(d) => d.dot(self.centers[t]),
+            None => self.powers[t] - v2.dot(self.centers[t]),
+        };
+        let quantize = Quantizer::from_sample(n, key_of);
+        let mut items = vec![0u64; n];
+        keys.par_chunks_mut(CHUNK)
+            .zip(items.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(ci, (out, its))| {
+                let base = ci * CHUNK;
+                let range = base..base + out.len();
+                let cs = &self.centers[range.clone()];
+                let ps = &self.powers[range.clone()];
+                let es = &self.center_errors[range];
+                for (k, ((o, it), (c, (&p, &e)))) in out
+                    .iter_mut()
+                    .zip(its.iter_mut())
+                    .zip(cs.iter().zip(ps.iter().zip(es)))
                     .enumerate()
-                    .for_each(|(ci, out)| {
-                        let base = ci * CHUNK;
-                        let cs = &self.centers[base..base + out.len()];
-                        for (o, c) in out.iter_mut().zip(cs) {
-                            *o = key_bits(direction.dot(*c));
-                        }
-                    });
-            }
-        }
-        Keys {
-            bits,
-            sorter: self,
-            view: *view,
-        }
+                {
+                    // The same expressions as `key_of`.
+                    let key = match ortho {
+                        Some(d) => d.dot(*c),
+                        None => p - v2.dot(*c),
+                    };
+                    *o = [key, bound.bound(e, *c, key)];
+                    *it = item(quantize.apply(key), (base + k) as u32);
+                }
+            });
+        (
+            Keys {
+                keys,
+                sorter: self,
+                view: *view,
+            },
+            items,
+        )
     }
 
-    /// Sorts by the primary key, then re-sorts runs of equal primary keys by the rest of
+    /// Sorts by the quantized key, then re-sorts runs of equal quantized keys by
+    /// [`Keys::cmp`]. The quantization is monotone, so this is exactly the order of
     /// [`Keys::cmp`].
-    fn sorted(&self, keys: &Keys<'_>) -> Vec<u32> {
-        let mut pairs: Vec<(u64, u32)> = keys
-            .bits
-            .par_iter()
-            .enumerate()
-            .map(|(i, &b)| (b, i as u32))
-            .collect();
+    fn sorted(&self, keys: &Keys<'_>, items: &mut Vec<u64>) -> Vec<u32> {
         let mut scratch = Vec::new();
-        sort_pairs(&mut pairs, &mut scratch, self.algorithm);
-        let mut cells: Vec<u32> = pairs.par_iter().map(|&(_, t)| t).collect();
+        sort_items(items, &mut scratch, self.algorithm);
+        drop(scratch);
+        let mut cells: Vec<u32> = items.par_iter().map(|&x| x as u32).collect();
         let mut start = 0;
-        while start < pairs.len() {
+        while start < items.len() {
+            let q = items[start] >> 32;
             let mut end = start + 1;
-            while end < pairs.len() && pairs[end].0 == pairs[start].0 {
+            while end < items.len() && items[end] >> 32 == q {
                 end += 1;
             }
             if end - start > 1 {
@@ -264,20 +359,30 @@ impl<'m> PowerSort<'m> {
     }
 
     /// Every interior face whose exact constraint the order of [`Keys::cmp`] breaks, as
-    /// `(front, back)`.
-    fn violations(&self, keys: &Keys<'_>, view: &View) -> Vec<(u32, u32)> {
+    /// `(front, back)`, and the number of faces that needed the exact test. A face is skipped
+    /// when it is certified ([`PowerSort::new`]) and its keys are [`Keys::separated`]: then
+    /// the lemma says the exact keys are in the exact side test's order, and the sort followed
+    /// them.
+    fn violations(&self, keys: &Keys<'_>, view: &View) -> (Vec<(u32, u32)>, usize) {
         let mesh = self.mesh;
-        mesh.neighbors
+        let per_chunk: Vec<(Vec<(u32, u32)>, usize)> = mesh
+            .neighbors
             .par_chunks(CHUNK)
             .enumerate()
-            .flat_map_iter(|(ci, rows)| {
+            .map(|(ci, rows)| {
                 let mut found = Vec::new();
+                let mut tested = 0;
                 for (k, row) in rows.iter().enumerate() {
                     let t = (ci * CHUNK + k) as u32;
+                    let uncertified = self.exact_faces[t as usize];
                     for (i, &n) in row.iter().enumerate() {
                         if n == NO_NEIGHBOR || n < t {
                             continue;
                         }
+                        if uncertified & (1 << i) == 0 && keys.separated(t, n) {
+                            continue;
+                        }
+                        tested += 1;
                         let [a, b, c] = mesh.face_vertices(t as usize, i);
                         let p = &mesh.points;
                         let (front, back) =
@@ -291,9 +396,12 @@ impl<'m> PowerSort<'m> {
                         }
                     }
                 }
-                found
+                (found, tested)
             })
-            .collect()
+            .collect();
+        let tested = per_chunk.iter().map(|c| c.1).sum();
+        let found = per_chunk.into_iter().flat_map(|c| c.0).collect();
+        (found, tested)
     }
 
     /// Re-orders the merged intervals spanned by `violations` (see the module docs).
@@ -402,4 +510,108 @@ impl<'m> PowerSort<'m> {
         }
         Ok(out)
     }
+}
+
+/// A monotone map from keys to `u32`: finite keys spread linearly from `lo`, saturating at
+/// both ends, the non-finite ones to whichever end [`key_bits`] puts them. `x ≤ y` in [`key_bits`] order implies
+/// `apply(x) ≤ apply(y)` (rounding is monotone and `as u32` saturates).
+struct Quantizer {
+    lo: f64,
+    scale: f64,
+}
+
+impl Quantizer {
+    /// Spreads the bulk of the keys (between the 0.1% and 99.9% quantiles of a fixed,
+    /// evenly spaced sample of `key_of(0..n)`) over the `u32` range; the outliers (hull
+    /// slivers have enormous keys) clamp to the ends, where they are few enough for the
+    /// comparison re-sort of equal quantized keys.
+    fn from_sample(n: usize, key_of: impl Fn(usize) -> f64) -> Self {
+        const SAMPLE: usize = 1 << 14;
+        let stride = n.div_ceil(SAMPLE).max(1);
+        let mut sample: Vec<f64> = (0..n)
+            .step_by(stride)
+            .map(key_of)
+            .filter(|k| k.is_finite())
+            .collect();
+        sample.sort_unstable_by(f64::total_cmp);
+        let Some((&first, &last)) = sample.first().zip(sample.last()) else {
+            return Quantizer::new(0.0, 0.0);
+        };
+        let cut = sample.len() / 1024;
+        let (lo, hi) = (sample[cut], sample[sample.len() - 1 - cut]);
+        if lo < hi {
+            Quantizer::new(lo, hi)
+        } else {
+            Quantizer::new(first, last)
+        }
+    }
+
+    fn new(lo: f64, hi: f64) -> Self {
+        let span = hi - lo;
+        let scale = if span > 0.0 && span.is_finite() {
+            // Slightly under 2³² / span, so hi maps below 2³².
+            4_294_967_040.0 / span
+        } else {
+            0.0
+        };
+        Quantizer { lo, scale }
+    }
+
+    #[inline]
+    fn apply(&self, key: f64) -> u32 {
+        if key.is_finite() {
+            // Saturating: below `lo` gives 0 (and −0.0 ↦ 0), far above gives u32::MAX.
+            ((key - self.lo) * self.scale) as u32
+        } else if key_bits(key) < key_bits(self.lo) {
+            0
+        } else {
+            u32::MAX
+        }
+    }
+}
+
+/// Bit mask of the faces `i` of `t` towards a higher-numbered neighbour `n` for which the
+/// lemma is *not* certified. Certified means, exactly: the neighbour contains the face's three
+/// vertices, its fourth vertex `d` lies strictly on the outer side of the face (as `t` orients
+/// it), and `d` is not strictly inside `t`'s circumsphere. Then `g(V, t) − g(V, n)` is an
+/// affine function of `V` that vanishes on the face's plane and is `≥ 0` at `d`, so it is
+/// `λ·orient3d(face, V)` with `λ ≥ 0`: the eye strictly on `t`'s side gives `g(V, t) ≤
+/// g(V, n)`, with equality for every `V` only when the two spheres coincide (then the keys tie
+/// exactly, are never separated, and the face is tested anyway).
+fn uncertified_faces(mesh: &TetMesh, t: usize) -> u8 {
+    let p = mesh.tet_points(t);
+    let orientation = orient3d(p[0], p[1], p[2], p[3]);
+    let mut mask = 0u8;
+    for (i, &n) in mesh.neighbors[t].iter().enumerate() {
+        if n == NO_NEIGHBOR || (n as usize) < t {
+            continue;
+        }
+        let face = mesh.face_vertices(t, i);
+        let other = mesh.tets[n as usize];
+        let mut far = None;
+        let mut shared = 0;
+        for v in other {
+            if face.contains(&v) {
+                shared += 1;
+            } else {
+                far = Some(v);
+            }
+        }
+        let certified = shared == 3
+            && far.is_some_and(|d| {
+                let d = mesh.points[d as usize];
+                let [a, b, c] = face.map(|v| mesh.points[v as usize]);
+                let inside = matches!(
+                    (orientation, insphere(p[0], p[1], p[2], p[3], d)),
+                    (Orientation::Positive, SphereSide::Inside)
+                        | (Orientation::Negative, SphereSide::Outside)
+                        | (Orientation::Zero, _)
+                );
+                !inside && orient3d(a, b, c, d) == Orientation::Positive
+            });
+        if !certified {
+            mask |= 1 << i;
+        }
+    }
+    mask
 }

@@ -1,9 +1,11 @@
-//! Sorting `(key, cell)` pairs by an `f64` key: an LSD radix sort on order-preserving key bits,
-//! run on halves in parallel and merged, and a `rayon` comparison sort to compare against.
+//! Sorting cells by a key quantized to 32 bits, packed with the cell index into one `u64`: an
+//! LSD radix sort on the top 32 bits (three 11-bit passes over 8-byte items), run on halves in
+//! parallel and merged, and a `rayon` comparison sort to compare against.
 //!
-//! Both produce the same order: ascending key bits, ties by ascending cell index (the radix
-//! sort is stable and its input is in index order; the merge takes the left half first on
-//! ties; the comparison sort compares the index too).
+//! Both produce the same order: ascending quantized key, ties by ascending cell index (the
+//! radix sort is stable and its input is in index order; items are distinct). The caller
+//! quantizes monotonically and re-sorts runs of equal quantized keys by the full comparison,
+//! so the final order does not depend on the quantization ([`crate::power`]).
 
 use rayon::prelude::*;
 
@@ -31,32 +33,33 @@ pub(crate) fn key_bits(x: f64) -> u64 {
     }
 }
 
-/// A key's order-preserving bits and its cell index.
-type Pair = (u64, u32);
-
+/// Radix digits over the top 32 bits of an item (the quantized key); the low 32 bits (the
+/// cell index) are never looked at: the sort is stable and its input is in index order.
 const DIGIT_BITS: u32 = 11;
 const BUCKETS: usize = 1 << DIGIT_BITS;
-const PASSES: usize = 6; // 6 × 11 ≥ 64
+const SHIFTS: [u32; 3] = [32, 43, 54];
 /// Below this a half is not worth a thread.
 const PARALLEL_MIN: usize = 1 << 15;
 
-/// Sorts `items` by `(key, index)` with `algorithm`, using `scratch` as a buffer.
-pub(crate) fn sort_pairs(
-    items: &mut Vec<(u64, u32)>,
-    scratch: &mut Vec<(u64, u32)>,
-    algorithm: SortAlgorithm,
-) {
+/// `(quantized key << 32) | cell index`.
+pub(crate) fn item(quantized: u32, cell: u32) -> u64 {
+    (u64::from(quantized) << 32) | u64::from(cell)
+}
+
+/// Sorts `items` ascending (by quantized key, then cell index) with `algorithm`, using
+/// `scratch` as a buffer.
+pub(crate) fn sort_items(items: &mut Vec<u64>, scratch: &mut Vec<u64>, algorithm: SortAlgorithm) {
     match algorithm {
         SortAlgorithm::ParallelComparison => items.par_sort_unstable(),
         SortAlgorithm::Radix => par_radix_sort(items, scratch),
     }
 }
 
-/// Radix sort of each half in parallel, then a parallel stable merge.
-fn par_radix_sort(items: &mut Vec<(u64, u32)>, scratch: &mut Vec<(u64, u32)>) {
+/// Radix sort of each half in parallel, then a parallel merge.
+fn par_radix_sort(items: &mut Vec<u64>, scratch: &mut Vec<u64>) {
     let n = items.len();
     scratch.clear();
-    scratch.resize(n, (0, 0));
+    scratch.resize(n, 0);
     if n < 2 * PARALLEL_MIN || rayon::current_num_threads() < 2 {
         radix_sort(items, scratch);
         return;
@@ -71,23 +74,23 @@ fn par_radix_sort(items: &mut Vec<(u64, u32)>, scratch: &mut Vec<(u64, u32)>) {
     std::mem::swap(items, scratch);
 }
 
-/// Stable LSD radix sort by the `u64` key; `buf` has the same length as `items`.
-pub(crate) fn radix_sort(items: &mut [(u64, u32)], buf: &mut [(u64, u32)]) {
+/// Stable LSD radix sort by the top 32 bits; `buf` has the same length as `items`. Items that
+/// start in ascending order end ascending as whole `u64`s.
+pub(crate) fn radix_sort(items: &mut [u64], buf: &mut [u64]) {
     let n = items.len();
     if n <= 64 {
         items.sort_unstable();
         return;
     }
-    let mut counts = vec![[0u32; BUCKETS]; PASSES];
-    for &(k, _) in items.iter() {
-        for (p, c) in counts.iter_mut().enumerate() {
-            c[((k >> (p as u32 * DIGIT_BITS)) as usize) & (BUCKETS - 1)] += 1;
+    let mut counts = vec![[0u32; BUCKETS]; SHIFTS.len()];
+    for &k in items.iter() {
+        for (c, &shift) in counts.iter_mut().zip(&SHIFTS) {
+            c[((k >> shift) as usize) & (BUCKETS - 1)] += 1;
         }
     }
     let mut src_is_items = true;
-    for (p, c) in counts.iter().enumerate() {
-        let shift = p as u32 * DIGIT_BITS;
-        let first = ((items[0].0 >> shift) as usize) & (BUCKETS - 1);
+    for (c, &shift) in counts.iter().zip(&SHIFTS) {
+        let first = ((items[0] >> shift) as usize) & (BUCKETS - 1);
         if c[first] as usize == n {
             continue; // every key has the same digit: the pass would not move anything
         }
@@ -97,13 +100,13 @@ pub(crate) fn radix_sort(items: &mut [(u64, u32)], buf: &mut [(u64, u32)]) {
             *o = sum;
             sum += k;
         }
-        let (src, dst): (&[Pair], &mut [Pair]) = if src_is_items {
+        let (src, dst): (&[u64], &mut [u64]) = if src_is_items {
             (&*items, &mut *buf)
         } else {
             (&*buf, &mut *items)
         };
         for &item in src {
-            let digit = ((item.0 >> shift) as usize) & (BUCKETS - 1);
+            let digit = ((item >> shift) as usize) & (BUCKETS - 1);
             dst[offsets[digit] as usize] = item;
             offsets[digit] += 1;
         }
@@ -114,17 +117,17 @@ pub(crate) fn radix_sort(items: &mut [(u64, u32)], buf: &mut [(u64, u32)]) {
     }
 }
 
-/// Merges sorted `a` and `b` into `out` (`a` first on equal keys), in two parallel halves split
-/// by co-ranking.
-fn par_merge(a: &[(u64, u32)], b: &[(u64, u32)], out: &mut [(u64, u32)]) {
+/// Merges sorted `a` and `b` into `out`, in two parallel halves split by co-ranking. Items are
+/// distinct (they contain the cell index), so the merge is unique.
+fn par_merge(a: &[u64], b: &[u64], out: &mut [u64]) {
     let half = out.len() / 2;
-    // Find i + j = half with a[..i], b[..j] exactly the first `half` outputs of a stable merge.
+    // Find i + j = half with a[..i], b[..j] exactly the first `half` outputs of the merge.
     let (mut lo, mut hi) = (half.saturating_sub(b.len()), half.min(a.len()));
     while lo < hi {
         let i = (lo + hi) / 2;
         let j = half - i;
         // Too few from a if a[i] should come before b[j - 1].
-        if j > 0 && i < a.len() && a[i].0 <= b[j - 1].0 {
+        if j > 0 && i < a.len() && a[i] <= b[j - 1] {
             lo = i + 1;
         } else {
             hi = i;
@@ -138,10 +141,10 @@ fn par_merge(a: &[(u64, u32)], b: &[(u64, u32)], out: &mut [(u64, u32)]) {
     );
 }
 
-fn merge(a: &[(u64, u32)], b: &[(u64, u32)], out: &mut [(u64, u32)]) {
+fn merge(a: &[u64], b: &[u64], out: &mut [u64]) {
     let (mut i, mut j) = (0, 0);
     for slot in out.iter_mut() {
-        let take_a = j >= b.len() || (i < a.len() && a[i].0 <= b[j].0);
+        let take_a = j >= b.len() || (i < a.len() && a[i] <= b[j]);
         if take_a {
             *slot = a[i];
             i += 1;
@@ -187,11 +190,15 @@ mod tests {
     fn both_algorithms_agree_with_a_reference_sort() {
         let mut seed = 7;
         for &n in &[0usize, 1, 50, 1000, 70_000, 200_001] {
-            let keys: Vec<(u64, u32)> = (0..n)
+            let keys: Vec<u64> = (0..n)
                 .map(|i| {
-                    // Few distinct keys, so ties are common.
-                    let x = (lcg(&mut seed) % 997) as f64 * 0.37 - 100.0;
-                    (key_bits(x), i as u32)
+                    // Few distinct keys, so ties are common; some use all 32 bits.
+                    let q = if i % 3 == 0 {
+                        (lcg(&mut seed) >> 20) as u32
+                    } else {
+                        (lcg(&mut seed) % 997) as u32
+                    };
+                    item(q, i as u32)
                 })
                 .collect();
             let mut reference = keys.clone();
@@ -199,7 +206,7 @@ mod tests {
             for alg in [SortAlgorithm::Radix, SortAlgorithm::ParallelComparison] {
                 let mut v = keys.clone();
                 let mut scratch = Vec::new();
-                sort_pairs(&mut v, &mut scratch, alg);
+                sort_items(&mut v, &mut scratch, alg);
                 assert_eq!(v, reference, "{alg:?} n={n}");
             }
         }
