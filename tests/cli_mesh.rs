@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use tetcloud_delaunay::{check_delaunay, check_topology};
-use tetcloud_geom::{TetMesh, NO_NEIGHBOR};
+use tetcloud_geom::TetMesh;
 
 fn tetcloud() -> Command {
     Command::new(env!("CARGO_BIN_EXE_tetcloud"))
@@ -14,31 +14,6 @@ fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("data")
         .join(name)
-}
-
-/// Rebuilds adjacency from the file's tets (by matching faces) so the validators can run on
-/// what a reader of the file sees.
-fn mesh_from_file(points: Vec<tetcloud_geom::DVec3>, tets: Vec<[u32; 4]>) -> TetMesh {
-    let mut faces = std::collections::HashMap::new();
-    let mut neighbors = vec![[NO_NEIGHBOR; 4]; tets.len()];
-    for (t, v) in tets.iter().enumerate() {
-        for i in 0..4 {
-            let mut f: Vec<u32> = (0..4).filter(|&k| k != i).map(|k| v[k]).collect();
-            f.sort_unstable();
-            if let Some((u, j)) = faces.remove(&f) {
-                neighbors[t][i] = u as u32;
-                let (u, j): (usize, usize) = (u, j);
-                neighbors[u][j] = t as u32;
-            } else {
-                faces.insert(f, (t, i));
-            }
-        }
-    }
-    TetMesh {
-        points,
-        tets,
-        neighbors,
-    }
 }
 
 #[test]
@@ -76,7 +51,7 @@ fn mesh_writes_a_valid_delaunay_vtu_and_vtk() {
         };
         assert_eq!(grid.points.len(), 3000);
         assert_eq!(grid.values.len(), 3000);
-        let mesh = mesh_from_file(grid.points, grid.tets);
+        let mesh = TetMesh::from_tets(grid.points, grid.tets);
         check_topology(&mesh).unwrap();
         check_delaunay(&mesh).unwrap();
     }

@@ -27,6 +27,43 @@ pub struct TetMesh {
 pub const FACE_VERTICES: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
 
 impl TetMesh {
+    /// A mesh from points and tetrahedra (as read from a file), with the face adjacency
+    /// rebuilt by matching faces. A face shared by more than two tetrahedra (a broken mesh)
+    /// keeps the first pairing; validators report the rest.
+    ///
+    /// ```
+    /// use tetcloud_geom::{DVec3, TetMesh, NO_NEIGHBOR};
+    /// let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+    /// let m = TetMesh::from_tets(p, vec![[0, 1, 2, 3], [1, 2, 3, 4]]);
+    /// assert_eq!(m.neighbors[0], [1, NO_NEIGHBOR, NO_NEIGHBOR, NO_NEIGHBOR]);
+    /// ```
+    #[must_use]
+    pub fn from_tets(points: Vec<DVec3>, tets: Vec<[u32; 4]>) -> Self {
+        let mut open: std::collections::HashMap<[u32; 3], (u32, usize)> =
+            std::collections::HashMap::with_capacity(tets.len() * 2);
+        let mut neighbors = vec![[NO_NEIGHBOR; 4]; tets.len()];
+        for (t, v) in tets.iter().enumerate() {
+            for (i, face) in FACE_VERTICES.iter().enumerate() {
+                let mut f = face.map(|k| v[k]);
+                f.sort_unstable();
+                match open.remove(&f) {
+                    Some((u, j)) => {
+                        neighbors[t][i] = u;
+                        neighbors[u as usize][j] = t as u32;
+                    }
+                    None => {
+                        open.insert(f, (t as u32, i));
+                    }
+                }
+            }
+        }
+        TetMesh {
+            points,
+            tets,
+            neighbors,
+        }
+    }
+
     /// Number of vertices.
     #[must_use]
     pub fn num_vertices(&self) -> usize {
