@@ -242,7 +242,13 @@ pub(crate) struct CellSetup {
     /// in front of the eye (then the whole rectangle is scanned).
     proj: [[f64; 2]; MAX_VERTS],
     n_proj: usize,
+    /// Vertex pairs with distinct `py`, as `(py_a, py_b, px_a, dx/dy)`, for the row spans.
+    pairs: [[f64; 4]; MAX_PAIRS],
+    n_pairs: usize,
 }
+
+/// Vertex pairs of a cell with [`MAX_VERTS`] vertices.
+const MAX_PAIRS: usize = MAX_VERTS * (MAX_VERTS - 1) / 2;
 
 /// The most vertices for which rows are narrowed to the projected hull.
 const MAX_VERTS: usize = 8;
@@ -276,6 +282,8 @@ impl CellSetup {
             field: FieldSetup::General(mesh.cell_field(cell, values)),
             proj: [[0.0; 2]; MAX_VERTS],
             n_proj: 0,
+            pairs: [[0.0; 4]; MAX_PAIRS],
+            n_pairs: 0,
         };
         if verts.len() <= MAX_VERTS {
             let mut ok = true;
@@ -286,6 +294,16 @@ impl CellSetup {
             }
             if ok {
                 s.n_proj = verts.len();
+                for a in 0..s.n_proj {
+                    for b in a + 1..s.n_proj {
+                        let (pa, pb) = (s.proj[a], s.proj[b]);
+                        if pa[1] != pb[1] {
+                            let slope = (pb[0] - pa[0]) / (pb[1] - pa[1]);
+                            s.pairs[s.n_pairs] = [pa[1], pb[1], pa[0], slope];
+                            s.n_pairs += 1;
+                        }
+                    }
+                }
             }
         }
         let mut ids = [0u32; 16];
@@ -467,6 +485,12 @@ pub(crate) fn scan_cell(
     let tile = scan.rect;
     let tw = scan.tw;
     let mut count = 0usize;
+    let small = match setup.field {
+        FieldSetup::Linear { fe, g } if edge.is_empty() && front.len() <= 3 && back.len() <= 3 => {
+            Some((fe, g))
+        }
+        _ => None,
+    };
     for j in rect.y0..rect.y1 {
         let jf = f64::from(j);
         let (mut x0, mut x1) = (rect.x0, rect.x1);
@@ -475,17 +499,17 @@ pub(crate) fn scan_cell(
             // edges), widened by a pixel; exact coverage is still decided per pixel below.
             let y = jf + 0.5;
             let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for (a, pa) in proj.iter().enumerate() {
+            for pa in proj {
                 if pa[1] == y {
                     lo = lo.min(pa[0]);
                     hi = hi.max(pa[0]);
                 }
-                for pb in &proj[a + 1..] {
-                    if (pa[1] - y) * (pb[1] - y) < 0.0 {
-                        let x = pa[0] + (y - pa[1]) * (pb[0] - pa[0]) / (pb[1] - pa[1]);
-                        lo = lo.min(x);
-                        hi = hi.max(x);
-                    }
+            }
+            for &[ya, yb, xa, slope] in &setup.pairs[..setup.n_pairs] {
+                if (ya - y) * (yb - y) < 0.0 {
+                    let x = xa + (y - ya) * slope;
+                    lo = lo.min(x);
+                    hi = hi.max(x);
                 }
             }
             if lo > hi {
@@ -501,6 +525,22 @@ pub(crate) fn scan_cell(
         let off = (x0 - tile.x0) as usize;
         let row_base = (j - tile.y0) as usize * tw + off;
         let cols = &scan.cols[off..off + n];
+        if let Some((fe, g)) = small {
+            // At most three entry and three exit planes and no edge-on face (a tetrahedron
+            // seen from outside): one pass per pixel over padded plane arrays, with no
+            // per-face loops (rows are only a few pixels wide on fine meshes).
+            let k = if view.perspective {
+                &scan.k[row_base..row_base + n]
+            } else {
+                &[][..]
+            };
+            count = if view.perspective {
+                row_small::<true>(front, back, fe, g, jf, cols, k, row_base, count, &live, out)
+            } else {
+                row_small::<false>(front, back, fe, g, jf, cols, k, row_base, count, &live, out)
+            };
+            continue;
+        }
         let entry = &mut scan.entry[..n];
         let exit = &mut scan.exit[..n];
         let covered = &mut scan.covered[..n];
@@ -622,4 +662,86 @@ pub(crate) fn scan_cell(
         }
     }
     out.count = count;
+}
+
+/// One row of [`scan_cell`] for a cell with at most three entry and three exit planes, no
+/// edge-on face and a linear field; returns the new fragment count. The planes are padded
+/// with the identities of the min / max (`∞` or `0` with a zero slope, which evaluate to
+/// exactly that at every pixel), so each pixel's entry and exit are bitwise those of the
+/// general path.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn row_small<const PERSPECTIVE: bool>(
+    front: &[Affine],
+    back: &[Affine],
+    fe: Affine,
+    g: Affine,
+    jf: f64,
+    cols: &[f64],
+    k: &[f64],
+    row_base: usize,
+    mut count: usize,
+    live: &impl Fn(usize) -> bool,
+    out: &mut Fragments,
+) -> usize {
+    let (front_pad, back_pad) = if PERSPECTIVE {
+        (f64::INFINITY, 0.0)
+    } else {
+        (0.0, f64::INFINITY)
+    };
+    let mut fr = [front_pad; 3];
+    let mut fd = [0.0f64; 3];
+    for (q, a) in front.iter().enumerate() {
+        fr[q] = a.row(jf);
+        fd[q] = a.di;
+    }
+    let mut br = [back_pad; 3];
+    let mut bd = [0.0f64; 3];
+    for (q, a) in back.iter().enumerate() {
+        br[q] = a.row(jf);
+        bd[q] = a.di;
+    }
+    let (g_row, g_di) = (g.row(jf), g.di);
+    let (fe_row, fe_di) = (fe.row(jf), fe.di);
+    for (q, &fi) in cols.iter().enumerate() {
+        let p = row_base + q;
+        let (len, f_in, f_out, covered) = if PERSPECTIVE {
+            let w_in = f64::INFINITY
+                .min(fr[0] + fd[0] * fi)
+                .min(fr[1] + fd[1] * fi)
+                .min(fr[2] + fd[2] * fi);
+            let w_out = 0.0f64
+                .max(br[0] + bd[0] * fi)
+                .max(br[1] + bd[1] * fi)
+                .max(br[2] + bd[2] * fi);
+            let covered = w_in > w_out && w_out > 0.0;
+            // A cell containing the eye has no entry plane: w_in = ∞, τ_in = 0.
+            let (t_in, t_out) = (1.0 / w_in, 1.0 / w_out);
+            let gg = g_row + g_di * fi;
+            (
+                k[q] * (t_out - t_in),
+                fe.c + t_in * gg,
+                fe.c + t_out * gg,
+                covered,
+            )
+        } else {
+            let t_in = 0.0f64
+                .max(fr[0] + fd[0] * fi)
+                .max(fr[1] + fd[1] * fi)
+                .max(fr[2] + fd[2] * fi);
+            let t_out = f64::INFINITY
+                .min(br[0] + bd[0] * fi)
+                .min(br[1] + bd[1] * fi)
+                .min(br[2] + bd[2] * fi);
+            let covered = t_in < t_out && t_out < f64::INFINITY;
+            let f0 = fe_row + fe_di * fi;
+            (t_out - t_in, f0 + t_in * g.c, f0 + t_out * g.c, covered)
+        };
+        out.pixel[count] = p as u32;
+        out.length[count] = len;
+        out.f_in[count] = f_in;
+        out.f_out[count] = f_out;
+        count += usize::from(covered && live(p));
+    }
+    count
 }
