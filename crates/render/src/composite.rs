@@ -44,26 +44,37 @@ impl TileBuffer {
         t[0] >= threshold || t[1] >= threshold || t[2] >= threshold
     }
 
-    /// Composites a segment into pixel `p`.
+    /// Composites `segment(q)` into pixel `pixels[q]` for each `q` (distinct pixels).
     #[inline(always)]
-    pub fn add(&mut self, p: usize, seg: &Segment, mode: Compositing, threshold: f64) {
-        let (c, t) = (&mut self.color[p], &mut self.trans[p]);
-        match mode {
-            Compositing::FrontToBack => {
-                for k in 0..3 {
-                    c[k] += t[k] * seg.emitted[k];
-                    t[k] *= seg.transmittance[k];
+    pub fn add_all(
+        &mut self,
+        pixels: &[u32],
+        mut segment: impl FnMut(usize) -> Segment,
+        mode: Compositing,
+        threshold: f64,
+    ) {
+        let (color, trans) = (&mut self.color[..], &mut self.trans[..]);
+        let mut died = 0usize;
+        for (q, &p) in pixels.iter().enumerate() {
+            let seg = segment(q);
+            let (c, t) = (&mut color[p as usize], &mut trans[p as usize]);
+            match mode {
+                Compositing::FrontToBack => {
+                    for k in 0..3 {
+                        c[k] += t[k] * seg.emitted[k];
+                        t[k] *= seg.transmittance[k];
+                    }
+                    died +=
+                        usize::from(!(t[0] >= threshold || t[1] >= threshold || t[2] >= threshold));
                 }
-                if !(t[0] >= threshold || t[1] >= threshold || t[2] >= threshold) {
-                    self.live -= 1;
-                }
-            }
-            Compositing::BackToFront => {
-                for k in 0..3 {
-                    c[k] = seg.emitted[k] + seg.transmittance[k] * c[k];
-                    t[k] *= seg.transmittance[k];
+                Compositing::BackToFront => {
+                    for k in 0..3 {
+                        c[k] = seg.emitted[k] + seg.transmittance[k] * c[k];
+                        t[k] *= seg.transmittance[k];
+                    }
                 }
             }
         }
+        self.live -= died;
     }
 }

@@ -394,19 +394,26 @@ fn render_tile<M: ConvexCells + ?Sized>(
         let (f_in, f_out) = (&frags.f_in[..n], &frags.f_out[..n]);
         if let Some(kern) = kernel {
             kern.expm1_depths(len, f_in, f_out, &mut em1[..n]);
-            for q in 0..n {
-                let seg = if kern.contains(f_in[q], f_out[q]) {
-                    kern.segment(em1[q], tf.mode(), f_in[q], f_out[q])
-                } else {
-                    integrate_segment(tf, len[q], f_in[q], f_out[q])
-                };
-                buf.add(pix[q] as usize, &seg, mode, thr);
-            }
+            let em1 = &em1[..n];
+            buf.add_all(
+                pix,
+                |q| {
+                    if kern.contains(f_in[q], f_out[q]) {
+                        kern.segment(em1[q], tf.mode(), f_in[q], f_out[q])
+                    } else {
+                        integrate_segment(tf, len[q], f_in[q], f_out[q])
+                    }
+                },
+                mode,
+                thr,
+            );
         } else {
-            for q in 0..n {
-                let seg = integrate_segment(tf, len[q], f_in[q], f_out[q]);
-                buf.add(pix[q] as usize, &seg, mode, thr);
-            }
+            buf.add_all(
+                pix,
+                |q| integrate_segment(tf, len[q], f_in[q], f_out[q]),
+                mode,
+                thr,
+            );
         }
     };
     match mode {

@@ -448,7 +448,26 @@ pub(crate) struct Fragments {
     pub f_out: Vec<f64>,
 }
 
+/// [`Fragments`]' arrays as plain slices (so that stores through one do not make the
+/// compiler reload the others' pointers).
+pub(crate) struct FragmentsMut<'a> {
+    pub pixel: &'a mut [u32],
+    pub length: &'a mut [f64],
+    pub f_in: &'a mut [f64],
+    pub f_out: &'a mut [f64],
+}
+
 impl Fragments {
+    /// The arrays as slices.
+    pub fn slices(&mut self) -> FragmentsMut<'_> {
+        FragmentsMut {
+            pixel: &mut self.pixel,
+            length: &mut self.length,
+            f_in: &mut self.f_in,
+            f_out: &mut self.f_out,
+        }
+    }
+
     /// Room for one fragment per pixel of a tile of `n` pixels.
     pub fn new(n: usize) -> Self {
         Self {
@@ -535,9 +554,33 @@ pub(crate) fn scan_cell(
                 &[][..]
             };
             count = if view.perspective {
-                row_small::<true>(front, back, fe, g, jf, cols, k, row_base, count, &live, out)
+                row_small::<true>(
+                    front,
+                    back,
+                    fe,
+                    g,
+                    jf,
+                    cols,
+                    k,
+                    row_base,
+                    count,
+                    &live,
+                    out.slices(),
+                )
             } else {
-                row_small::<false>(front, back, fe, g, jf, cols, k, row_base, count, &live, out)
+                row_small::<false>(
+                    front,
+                    back,
+                    fe,
+                    g,
+                    jf,
+                    cols,
+                    k,
+                    row_base,
+                    count,
+                    &live,
+                    out.slices(),
+                )
             };
             continue;
         }
@@ -682,8 +725,14 @@ fn row_small<const PERSPECTIVE: bool>(
     row_base: usize,
     mut count: usize,
     live: &impl Fn(usize) -> bool,
-    out: &mut Fragments,
+    out: FragmentsMut<'_>,
 ) -> usize {
+    let FragmentsMut {
+        pixel,
+        length,
+        f_in: out_in,
+        f_out: out_out,
+    } = out;
     let (front_pad, back_pad) = if PERSPECTIVE {
         (f64::INFINITY, 0.0)
     } else {
@@ -737,10 +786,10 @@ fn row_small<const PERSPECTIVE: bool>(
             let f0 = fe_row + fe_di * fi;
             (t_out - t_in, f0 + t_in * g.c, f0 + t_out * g.c, covered)
         };
-        out.pixel[count] = p as u32;
-        out.length[count] = len;
-        out.f_in[count] = f_in;
-        out.f_out[count] = f_out;
+        pixel[count] = p as u32;
+        length[count] = len;
+        out_in[count] = f_in;
+        out_out[count] = f_out;
         count += usize::from(covered && live(p));
     }
     count
