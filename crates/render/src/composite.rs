@@ -7,7 +7,7 @@
 //! give the same image up to rounding (and up to the light hidden behind a terminated pixel,
 //! at most `threshold · max(C/σ)`).
 
-use crate::integrate::Segment;
+use crate::integrate::{expm1_nonpositive, BandKernel, Segment};
 
 /// The order in which cells are composited.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -20,13 +20,29 @@ pub enum Compositing {
 }
 
 /// Colour and accumulated transmittance of a rectangle of pixels.
+///
+/// Front to back with constant band colours, consecutive pieces of one grey band along a
+/// ray compose exactly as one piece with the summed optical depth
+/// (`I₁ + T₁·I₂ = (C/σ)(1 − T₁T₂)`), so such pieces only add their depth to a per-pixel
+/// *pending* run, and one `expm1` per run ([`TileBuffer::flush`]) composites it. Early
+/// termination is then tested on the depth: the run kills the pixel once it exceeds
+/// `ln(max_c T_acc,c / threshold)`, which is `T_acc < threshold` in every channel.
 #[derive(Clone, Debug)]
 pub(crate) struct TileBuffer {
     pub color: Vec<[f64; 3]>,
     pub trans: Vec<[f64; 3]>,
     /// Pixels not yet terminated.
     pub live: usize,
+    /// Band of the pending run per pixel (`NONE` when there is none).
+    run_band: Vec<u32>,
+    /// Optical depth of the pending run.
+    run_depth: Vec<f64>,
+    /// The run depth beyond which the pixel is terminated.
+    run_limit: Vec<f64>,
 }
+
+/// No pending run.
+const NONE: u32 = u32::MAX;
 
 impl TileBuffer {
     pub fn new(n: usize) -> Self {
@@ -34,6 +50,75 @@ impl TileBuffer {
             color: vec![[0.0; 3]; n],
             trans: vec![[1.0; 3]; n],
             live: n,
+            run_band: vec![NONE; n],
+            run_depth: vec![0.0; n],
+            run_limit: vec![0.0; n],
+        }
+    }
+
+    /// Whether pixel `p` still needs work, with its pending run (if any) counted.
+    #[inline(always)]
+    pub fn is_live_with_run(&self, p: usize, threshold: f64) -> bool {
+        if self.run_band[p] == NONE {
+            self.is_live(p, threshold)
+        } else {
+            self.run_depth[p] <= self.run_limit[p]
+        }
+    }
+
+    /// Adds `depth` (with σ) of a piece in the grey band `band` to pixel `p`'s pending run,
+    /// flushing a run of another band first. Front to back only.
+    #[inline(always)]
+    pub fn add_depth(
+        &mut self,
+        p: usize,
+        band: u32,
+        depth: f64,
+        kernels: &[Option<BandKernel>],
+        threshold: f64,
+    ) {
+        if self.run_band[p] != band {
+            self.flush(p, kernels);
+            self.run_band[p] = band;
+            self.run_depth[p] = 0.0;
+            let t = self.trans[p];
+            self.run_limit[p] = if threshold > 0.0 {
+                (t[0].max(t[1]).max(t[2]) / threshold).ln()
+            } else {
+                f64::INFINITY
+            };
+        }
+        self.run_depth[p] += depth;
+        if threshold > 0.0 && self.run_depth[p] > self.run_limit[p] {
+            self.live -= 1;
+        }
+    }
+
+    /// Composites pixel `p`'s pending run, if any.
+    #[inline(always)]
+    pub fn flush(&mut self, p: usize, kernels: &[Option<BandKernel>]) {
+        let b = self.run_band[p];
+        if b == NONE {
+            return;
+        }
+        self.run_band[p] = NONE;
+        let Some(kern) = &kernels[b as usize] else {
+            return;
+        };
+        let em1 = expm1_nonpositive(-self.run_depth[p]);
+        let k = -em1 * kern.inv_sigma();
+        let color = kern.color();
+        let (c, t) = (&mut self.color[p], &mut self.trans[p]);
+        for ch in 0..3 {
+            c[ch] += t[ch] * (color[ch] * k);
+            t[ch] *= 1.0 + em1;
+        }
+    }
+
+    /// Composites every pending run.
+    pub fn flush_all(&mut self, kernels: &[Option<BandKernel>]) {
+        for p in 0..self.run_band.len() {
+            self.flush(p, kernels);
         }
     }
 
@@ -44,37 +129,45 @@ impl TileBuffer {
         t[0] >= threshold || t[1] >= threshold || t[2] >= threshold
     }
 
-    /// Composites `segment(q)` into pixel `pixels[q]` for each `q` (distinct pixels).
+    /// Composites `segment(q)` into pixel `pixels[q]` for each `q` (distinct pixels), after
+    /// the pixel's pending run.
     #[inline(always)]
     pub fn add_all(
         &mut self,
         pixels: &[u32],
         mut segment: impl FnMut(usize) -> Segment,
+        kernels: &[Option<BandKernel>],
         mode: Compositing,
         threshold: f64,
     ) {
-        let (color, trans) = (&mut self.color[..], &mut self.trans[..]);
-        let mut died = 0usize;
         for (q, &p) in pixels.iter().enumerate() {
+            let p = p as usize;
+            self.flush(p, kernels);
             let seg = segment(q);
-            let (c, t) = (&mut color[p as usize], &mut trans[p as usize]);
-            match mode {
-                Compositing::FrontToBack => {
-                    for k in 0..3 {
-                        c[k] += t[k] * seg.emitted[k];
-                        t[k] *= seg.transmittance[k];
-                    }
-                    died +=
-                        usize::from(!(t[0] >= threshold || t[1] >= threshold || t[2] >= threshold));
+            self.add(p, &seg, mode, threshold);
+        }
+    }
+
+    /// Composites a segment into pixel `p` (which has no pending run).
+    #[inline(always)]
+    pub fn add(&mut self, p: usize, seg: &Segment, mode: Compositing, threshold: f64) {
+        let (c, t) = (&mut self.color[p], &mut self.trans[p]);
+        match mode {
+            Compositing::FrontToBack => {
+                for k in 0..3 {
+                    c[k] += t[k] * seg.emitted[k];
+                    t[k] *= seg.transmittance[k];
                 }
-                Compositing::BackToFront => {
-                    for k in 0..3 {
-                        c[k] = seg.emitted[k] + seg.transmittance[k] * c[k];
-                        t[k] *= seg.transmittance[k];
-                    }
+                if !(t[0] >= threshold || t[1] >= threshold || t[2] >= threshold) {
+                    self.live -= 1;
+                }
+            }
+            Compositing::BackToFront => {
+                for k in 0..3 {
+                    c[k] = seg.emitted[k] + seg.transmittance[k] * c[k];
+                    t[k] *= seg.transmittance[k];
                 }
             }
         }
-        self.live -= died;
     }
 }

@@ -24,7 +24,7 @@ use crate::raster::{
     scan_cell, screen_bounds, CellSetup, Fragments, PixelRect, SetupError, TileScan, View,
     MAX_FACES,
 };
-use crate::transfer::TransferFunction;
+use crate::transfer::{ColorMode, TransferFunction};
 
 /// Options of a frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -351,7 +351,10 @@ fn render_tile<M: ConvexCells + ?Sized>(
     let npix = scan.num_pixels();
     let mut buf = TileBuffer::new(npix);
     let mut frags = Fragments::new(npix);
-    let mut em1 = vec![0.0f64; npix];
+    let mut scratch = vec![0.0f64; npix];
+    // Depth runs (see TileBuffer): front to back with constant band colours.
+    let accumulate =
+        options.compositing == Compositing::FrontToBack && tf.mode() == ColorMode::Constant;
     let mode = options.compositing;
     let thr = match mode {
         Compositing::FrontToBack => options.termination,
@@ -371,7 +374,7 @@ fn render_tile<M: ConvexCells + ?Sized>(
             view,
             rect,
             &mut scan,
-            |p| thr <= 0.0 || buf.is_live(p, thr),
+            |p| thr <= 0.0 || buf.is_live_with_run(p, thr),
             &mut frags,
         );
         let n = frags.count;
@@ -388,32 +391,49 @@ fn render_tile<M: ConvexCells + ?Sized>(
             .bands()
             .iter()
             .zip(kernels)
-            .find(|(b, k)| k.is_some() && b.range[0] <= hi && lo < b.range[1])
-            .and_then(|(_, k)| k.as_ref());
+            .position(|(b, k)| k.is_some() && b.range[0] <= hi && lo < b.range[1]);
         let (pix, len) = (&frags.pixel[..n], &frags.length[..n]);
         let (f_in, f_out) = (&frags.f_in[..n], &frags.f_out[..n]);
-        if let Some(kern) = kernel {
-            kern.expm1_depths(len, f_in, f_out, &mut em1[..n]);
-            let em1 = &em1[..n];
-            buf.add_all(
-                pix,
-                |q| {
+        match kernel.and_then(|k| Some((k, kernels[k].as_ref()?))) {
+            Some((band, kern)) if accumulate => {
+                let depth = &mut scratch[..n];
+                kern.depths(len, f_in, f_out, depth);
+                for q in 0..n {
+                    let p = pix[q] as usize;
                     if kern.contains(f_in[q], f_out[q]) {
-                        kern.segment(em1[q], tf.mode(), f_in[q], f_out[q])
+                        buf.add_depth(p, band as u32, depth[q], kernels, thr);
                     } else {
-                        integrate_segment(tf, len[q], f_in[q], f_out[q])
+                        buf.flush(p, kernels);
+                        let seg = integrate_segment(tf, len[q], f_in[q], f_out[q]);
+                        buf.add(p, &seg, mode, thr);
                     }
-                },
-                mode,
-                thr,
-            );
-        } else {
-            buf.add_all(
+                }
+            }
+            Some((_, kern)) => {
+                let em1 = &mut scratch[..n];
+                kern.expm1_depths(len, f_in, f_out, em1);
+                let em1 = &*em1;
+                buf.add_all(
+                    pix,
+                    |q| {
+                        if kern.contains(f_in[q], f_out[q]) {
+                            kern.segment(em1[q], tf.mode(), f_in[q], f_out[q])
+                        } else {
+                            integrate_segment(tf, len[q], f_in[q], f_out[q])
+                        }
+                    },
+                    kernels,
+                    mode,
+                    thr,
+                );
+            }
+            None => buf.add_all(
                 pix,
                 |q| integrate_segment(tf, len[q], f_in[q], f_out[q]),
+                kernels,
                 mode,
                 thr,
-            );
+            ),
         }
     };
     match mode {
@@ -427,5 +447,6 @@ fn render_tile<M: ConvexCells + ?Sized>(
         }
         Compositing::BackToFront => cells.iter().rev().for_each(|cell| one(&mut buf, cell)),
     }
+    buf.flush_all(kernels);
     (buf, total)
 }

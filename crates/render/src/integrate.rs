@@ -197,8 +197,17 @@ impl BandKernel {
     }
 
     /// `T − 1 = expm1(−s·σ·L·ρ̄)` for each fragment (`0` for degenerate ones, as in
-    /// [`integrate_band`]); a loop without branches or calls, so it vectorizes.
+    /// [`integrate_band`]).
     pub fn expm1_depths(&self, length: &[f64], f_a: &[f64], f_b: &[f64], out: &mut [f64]) {
+        self.depths(length, f_a, f_b, out);
+        for o in out.iter_mut() {
+            *o = expm1_nonpositive(-*o);
+        }
+    }
+
+    /// The optical depth `s·σ·L·ρ̄` of each fragment (`0` for degenerate ones, as in
+    /// [`integrate_band`]); a loop without branches or calls, so it vectorizes.
+    pub fn depths(&self, length: &[f64], f_a: &[f64], f_b: &[f64], out: &mut [f64]) {
         let (lo, inv, r0, dr) = (
             self.band.range[0],
             self.inv_width,
@@ -211,9 +220,20 @@ impl BandKernel {
             let rho_mean = r0 + dr * ((0.5 * (f_a[i] + f_b[i]) - lo) * inv);
             let depth = self.depth_scale * length[i] * rho_mean.max(0.0);
             // NaN (a degenerate piece) and non-positive depths give an empty piece.
-            let depth = if depth > 0.0 { depth } else { 0.0 };
-            out[i] = expm1_nonpositive(-depth);
+            out[i] = if depth > 0.0 { depth } else { 0.0 };
         }
+    }
+
+    /// `1/σ`.
+    #[inline]
+    pub fn inv_sigma(&self) -> f64 {
+        self.inv_sigma
+    }
+
+    /// The band's colour.
+    #[inline]
+    pub fn color(&self) -> [f64; 3] {
+        self.band.color
     }
 
     /// The piece's segment from its `T − 1`.
