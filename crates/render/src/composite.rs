@@ -67,7 +67,8 @@ impl TileBuffer {
     }
 
     /// Adds `depth` (with σ) of a piece in the grey band `band` to pixel `p`'s pending run,
-    /// flushing a run of another band first. Front to back only.
+    /// flushing a run of another band first. Front to back only; call
+    /// [`TileBuffer::end_fragment`] after the cell's pieces.
     #[inline(always)]
     pub fn add_depth(
         &mut self,
@@ -89,7 +90,13 @@ impl TileBuffer {
             };
         }
         self.run_depth[p] += depth;
-        if threshold > 0.0 && self.run_depth[p] > self.run_limit[p] {
+    }
+
+    /// Ends the work on a live pixel `p` for one cell: counts it as terminated if it is no
+    /// longer live.
+    #[inline(always)]
+    pub fn end_fragment(&mut self, p: usize, threshold: f64) {
+        if threshold > 0.0 && !self.is_live_with_run(p, threshold) {
             self.live -= 1;
         }
     }
@@ -144,22 +151,21 @@ impl TileBuffer {
             let p = p as usize;
             self.flush(p, kernels);
             let seg = segment(q);
-            self.add(p, &seg, mode, threshold);
+            self.add(p, &seg, mode);
+            self.end_fragment(p, threshold);
         }
     }
 
-    /// Composites a segment into pixel `p` (which has no pending run).
+    /// Composites a segment into pixel `p` (which has no pending run); call
+    /// [`TileBuffer::end_fragment`] after the cell's pieces.
     #[inline(always)]
-    pub fn add(&mut self, p: usize, seg: &Segment, mode: Compositing, threshold: f64) {
+    pub fn add(&mut self, p: usize, seg: &Segment, mode: Compositing) {
         let (c, t) = (&mut self.color[p], &mut self.trans[p]);
         match mode {
             Compositing::FrontToBack => {
                 for k in 0..3 {
                     c[k] += t[k] * seg.emitted[k];
                     t[k] *= seg.transmittance[k];
-                }
-                if !(t[0] >= threshold || t[1] >= threshold || t[2] >= threshold) {
-                    self.live -= 1;
                 }
             }
             Compositing::BackToFront => {

@@ -18,12 +18,13 @@ use thiserror::Error;
 use crate::camera::Camera;
 use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
-use crate::integrate::{integrate_segment, BandKernel};
+use crate::integrate::{integrate_band, integrate_segment, BandKernel};
 use crate::output::Image;
 use crate::raster::{
     scan_cell, screen_bounds, CellSetup, Fragments, PixelRect, SetupError, TileScan, View,
     MAX_FACES,
 };
+use crate::slicing::for_each_piece;
 use crate::transfer::{ColorMode, TransferFunction};
 
 /// Options of a frame.
@@ -403,10 +404,25 @@ fn render_tile<M: ConvexCells + ?Sized>(
                     if kern.contains(f_in[q], f_out[q]) {
                         buf.add_depth(p, band as u32, depth[q], kernels, thr);
                     } else {
-                        buf.flush(p, kernels);
-                        let seg = integrate_segment(tf, len[q], f_in[q], f_out[q]);
-                        buf.add(p, &seg, mode, thr);
+                        // Split at band boundaries; grey-band pieces join the runs too.
+                        for_each_piece(tf, len[q], f_in[q], f_out[q], |b, l, fa, fb| {
+                            if let Some(k) = &kernels[b] {
+                                buf.add_depth(p, b as u32, k.depth(l, fa, fb), kernels, thr);
+                            } else {
+                                buf.flush(p, kernels);
+                                let seg = integrate_band(
+                                    &tf.bands()[b],
+                                    tf.density_scale(),
+                                    tf.mode(),
+                                    l,
+                                    fa,
+                                    fb,
+                                );
+                                buf.add(p, &seg, mode);
+                            }
+                        });
                     }
+                    buf.end_fragment(p, thr);
                 }
             }
             Some((_, kern)) => {

@@ -208,19 +208,24 @@ impl BandKernel {
     /// The optical depth `s·σ·L·ρ̄` of each fragment (`0` for degenerate ones, as in
     /// [`integrate_band`]); a loop without branches or calls, so it vectorizes.
     pub fn depths(&self, length: &[f64], f_a: &[f64], f_b: &[f64], out: &mut [f64]) {
-        let (lo, inv, r0, dr) = (
-            self.band.range[0],
-            self.inv_width,
-            self.band.density[0],
-            self.density_step,
-        );
         let n = out.len();
         let (length, f_a, f_b) = (&length[..n], &f_a[..n], &f_b[..n]);
         for i in 0..n {
-            let rho_mean = r0 + dr * ((0.5 * (f_a[i] + f_b[i]) - lo) * inv);
-            let depth = self.depth_scale * length[i] * rho_mean.max(0.0);
-            // NaN (a degenerate piece) and non-positive depths give an empty piece.
-            out[i] = if depth > 0.0 { depth } else { 0.0 };
+            out[i] = self.depth(length[i], f_a[i], f_b[i]);
+        }
+    }
+
+    /// The optical depth `s·σ·L·ρ̄` of one piece in the band (`0` for a degenerate one).
+    #[inline(always)]
+    pub fn depth(&self, length: f64, f_a: f64, f_b: f64) -> f64 {
+        let rho_mean = self.band.density[0]
+            + self.density_step * ((0.5 * (f_a + f_b) - self.band.range[0]) * self.inv_width);
+        let depth = self.depth_scale * length * rho_mean.max(0.0);
+        // NaN (a degenerate piece) and non-positive depths give an empty piece.
+        if depth > 0.0 {
+            depth
+        } else {
+            0.0
         }
     }
 
