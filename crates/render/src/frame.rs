@@ -353,6 +353,7 @@ fn render_tile<M: ConvexCells + ?Sized>(
     let mut buf = TileBuffer::new(npix);
     let mut frags = Fragments::new(npix);
     let mut scratch = vec![0.0f64; npix];
+    let mut setup = CellSetup::default();
     // Depth runs (see TileBuffer): front to back with constant band colours.
     let accumulate =
         options.compositing == Compositing::FrontToBack && tf.mode() == ColorMode::Constant;
@@ -366,10 +367,9 @@ fn render_tile<M: ConvexCells + ?Sized>(
         let Some(rect) = r.intersect(&tile) else {
             return;
         };
-        let setup = match CellSetup::new(mesh, values, c as usize, view) {
-            Ok(s) => s,
-            Err(SetupError::TooManyFaces(_)) => return, // rejected by validate()
-        };
+        if let Err(SetupError::TooManyFaces(_)) = setup.prepare(mesh, values, c as usize, view) {
+            return; // rejected by validate()
+        }
         scan_cell(
             &setup,
             view,

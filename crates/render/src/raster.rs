@@ -259,32 +259,50 @@ pub(crate) enum SetupError {
     TooManyFaces(usize),
 }
 
-impl CellSetup {
-    pub fn new<M: ConvexCells + ?Sized>(
-        mesh: &M,
-        values: &[f64],
-        cell: usize,
-        view: &View,
-    ) -> Result<Self, SetupError> {
-        let faces = mesh.cell_faces(cell);
-        if faces.len() > MAX_FACES {
-            return Err(SetupError::TooManyFaces(faces.len()));
-        }
-        let verts = mesh.cell_vertices(cell);
-        let points = mesh.points();
-        let mut s = CellSetup {
+impl Default for CellSetup {
+    fn default() -> Self {
+        CellSetup {
             front: [Affine::default(); MAX_FACES],
             n_front: 0,
             back: [Affine::default(); MAX_FACES],
             n_back: 0,
             edge: [Affine::default(); MAX_FACES],
             n_edge: 0,
-            field: FieldSetup::General(mesh.cell_field(cell, values)),
+            field: FieldSetup::Linear {
+                fe: Affine::default(),
+                g: Affine::default(),
+            },
             proj: [[0.0; 2]; MAX_VERTS],
             n_proj: 0,
             pairs: [[0.0; 4]; MAX_PAIRS],
             n_pairs: 0,
-        };
+        }
+    }
+}
+
+impl CellSetup {
+    /// Prepares `cell` for `view` in place (the setup is reused across the cells of a tile,
+    /// so its arrays are neither zeroed nor copied per cell).
+    pub fn prepare<M: ConvexCells + ?Sized>(
+        &mut self,
+        mesh: &M,
+        values: &[f64],
+        cell: usize,
+        view: &View,
+    ) -> Result<(), SetupError> {
+        let faces = mesh.cell_faces(cell);
+        if faces.len() > MAX_FACES {
+            return Err(SetupError::TooManyFaces(faces.len()));
+        }
+        let verts = mesh.cell_vertices(cell);
+        let points = mesh.points();
+        let s = self;
+        s.n_front = 0;
+        s.n_back = 0;
+        s.n_edge = 0;
+        s.n_proj = 0;
+        s.n_pairs = 0;
+        s.field = FieldSetup::General(mesh.cell_field(cell, values));
         if verts.len() <= MAX_VERTS {
             let mut ok = true;
             for (k, &v) in verts.iter().enumerate() {
@@ -381,7 +399,7 @@ impl CellSetup {
                 }
             };
         }
-        Ok(s)
+        Ok(())
     }
 }
 
