@@ -35,11 +35,16 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
         crate::input::check_output_extension(out, &["vtu", "vtk"])?;
     }
     let t_load = Instant::now();
-    let cloud = load_points(&args.input)?;
+    let mut cloud = load_points(&args.input)?;
     let load_time = t_load.elapsed();
+    if args.output.is_none() {
+        // Nothing will be written: do not hold the values through the triangulation.
+        cloud.values = Vec::new();
+    }
     let n = cloud.points.len();
     let bar = Progress::new(n as u64, "tetrahedralizing");
-    let tri = triangulate_with_progress(cloud.points, &mut |done, _| bar.set(done as u64))
+    let points = std::mem::take(&mut cloud.points);
+    let tri = triangulate_with_progress(points, &mut |done, _| bar.set(done as u64))
         .with_context(|| format!("cannot tetrahedralize {}", args.input.path.display()))?;
     bar.finish();
     eprintln!(
