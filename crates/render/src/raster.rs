@@ -216,6 +216,26 @@ pub(crate) fn screen_bounds(camera: &Camera, cam: &[DVec3]) -> Option<PixelRect>
     (r.x0 < r.x1 && r.y0 < r.y1).then_some(r)
 }
 
+/// `⌈v⌉` with `v` clamped to `±2^40` (far outside any image), without a libm call
+/// (baseline x86-64 has no rounding instruction); NaN gives 0.
+#[inline(always)]
+fn ceil_i64(v: f64) -> i64 {
+    let v = v.clamp(-LIMIT, LIMIT);
+    let t = v as i64;
+    t + i64::from((t as f64) < v)
+}
+
+/// `⌊v⌋` with `v` clamped to `±2^40`, without a libm call; NaN gives 0.
+#[inline(always)]
+fn floor_i64(v: f64) -> i64 {
+    let v = v.clamp(-LIMIT, LIMIT);
+    let t = v as i64;
+    t - i64::from((t as f64) > v)
+}
+
+/// The clamp of [`ceil_i64`] and [`floor_i64`].
+const LIMIT: f64 = 1_099_511_627_776.0;
+
 /// How `f` is found at the entry and exit points.
 #[derive(Clone, Copy, Debug)]
 enum FieldSetup {
@@ -552,8 +572,8 @@ pub(crate) fn scan_cell(
             if lo > hi {
                 continue;
             }
-            x0 = x0.max(((lo - 0.5).ceil() - 1.0).max(0.0) as u32);
-            x1 = x1.min(((hi - 0.5).floor() + 2.0).max(0.0) as u32);
+            x0 = x0.max((ceil_i64(lo - 0.5) - 1).max(0) as u32);
+            x1 = x1.min((floor_i64(hi - 0.5) + 2).clamp(0, i64::from(u32::MAX)) as u32);
             if x0 >= x1 {
                 continue;
             }
