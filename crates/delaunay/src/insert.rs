@@ -25,7 +25,9 @@ use crate::tds::{BitSet, Cell, Tds, INFINITE};
 /// `outer` through its face `outer_face`.
 #[derive(Clone, Copy)]
 struct BoundaryFace {
-    cell: u32,
+    /// The new cell's vertices: the cavity cell's with `face`'s opposite vertex replaced
+    /// by the new point.
+    verts: [u32; 4],
     face: u8,
     outer: u32,
     outer_face: u8,
@@ -52,8 +54,6 @@ pub(crate) struct Builder<'a> {
     tested_outside: Vec<u32>,
     boundary: Vec<BoundaryFace>,
     new_cells: Vec<u32>,
-    new_verts: Vec<[u32; 4]>,
-    free: Vec<u32>,
     edge_table: Vec<(u64, u32)>,
     edge_used: Vec<u32>,
     rng: SplitMix64,
@@ -97,8 +97,6 @@ impl<'a> Builder<'a> {
             tested_outside: Vec::new(),
             boundary: Vec::new(),
             new_cells: Vec::new(),
-            new_verts: Vec::new(),
-            free: Vec::new(),
             edge_table: vec![(EMPTY_KEY, 0); 256],
             edge_used: Vec::new(),
             rng: SplitMix64(0x5eed),
@@ -114,7 +112,7 @@ impl<'a> Builder<'a> {
             Located::Duplicate(w) => Some(w),
             Located::Conflict(t) => {
                 self.find_cavity(t, v);
-                self.fill_cavity(v);
+                self.fill_cavity();
                 None
             }
         }
@@ -227,8 +225,10 @@ impl<'a> Builder<'a> {
                     self.tested_outside.push(n);
                 }
                 let outer_face = self.tds.back_face(n, c) as u8;
+                let mut verts = self.tds.cells[c as usize].v;
+                verts[i] = v;
                 self.boundary.push(BoundaryFace {
-                    cell: c,
+                    verts,
                     face: i as u8,
                     outer: n,
                     outer_face,
@@ -241,39 +241,27 @@ impl<'a> Builder<'a> {
         self.tested_outside.clear();
     }
 
-    fn fill_cavity(&mut self, v: u32) {
-        // New cells' vertices first: the cavity slots they reuse still hold old cells.
-        self.new_verts.clear();
-        for b in &self.boundary {
-            let mut tv = self.tds.cells[b.cell as usize].v;
-            tv[b.face as usize] = v;
-            self.new_verts.push(tv);
-        }
+    fn fill_cavity(&mut self) {
+        // New cells take the cavity's slots first (a cavity always has more boundary faces
+        // than cells), then fresh ones.
         for &c in &self.cavity {
             self.in_cavity.remove(c);
-            self.free.push(c);
         }
         self.new_cells.clear();
-        for _ in 0..self.boundary.len() {
-            let id = match self.free.pop() {
-                Some(id) => id,
-                None => {
-                    self.tds.cells.push(Cell::DEAD);
-                    (self.tds.cells.len() - 1) as u32
-                }
-            };
-            self.new_cells.push(id);
+        self.new_cells.extend_from_slice(&self.cavity);
+        for _ in self.cavity.len()..self.boundary.len() {
+            self.tds.cells.push(Cell::DEAD);
+            self.new_cells.push((self.tds.cells.len() - 1) as u32);
         }
-        // A cavity always has more boundary faces than cells, so `free` is empty again; any
-        // leftover slot stays marked dead (all-infinite) and is dropped by compaction.
-        for &dead in &self.free {
+        // Never taken for a Delaunay cavity; kept so that a slot can never be left dangling.
+        for &dead in self.cavity.iter().skip(self.boundary.len()) {
             self.tds.cells[dead as usize].v = [INFINITE; 4];
         }
         self.prepare_edge_table(self.boundary.len() * 3);
         for k in 0..self.boundary.len() {
             let b = self.boundary[k];
             let id = self.new_cells[k];
-            let tv = self.new_verts[k];
+            let tv = b.verts;
             self.tds.cells[id as usize].v = tv;
             self.tds.cells[id as usize].n[b.face as usize] = b.outer;
             self.tds.cells[b.outer as usize].n[b.outer_face as usize] = id;
@@ -283,7 +271,7 @@ impl<'a> Builder<'a> {
                     continue;
                 }
                 // Face s of the new cell holds v and the edge of the two remaining slots.
-                let (a, bb) = (tv[x], tv[y]);
+                let (a, bb) = (tv[x & 3], tv[y & 3]);
                 let key = (u64::from(a.min(bb)) << 32) | u64::from(a.max(bb));
                 if let Some(code) = self.edge_match(key, (id << 2) | s as u32) {
                     let (t2, s2) = (code >> 2, (code & 3) as usize);
@@ -296,7 +284,6 @@ impl<'a> Builder<'a> {
             self.edge_table[slot as usize].0 = EMPTY_KEY;
         }
         self.edge_used.clear();
-        self.free.clear();
         self.hint = self.new_cells[0];
     }
 
