@@ -6,6 +6,16 @@
 //! `color = I + T ⊙ color`, and `T_acc` is still accumulated for the alpha channel. The two
 //! give the same image up to rounding (and up to the light hidden behind a terminated pixel,
 //! at most `threshold · max(C/σ)`).
+//!
+//! **Depth runs.** Front to back with constant band colours, consecutive pieces of one
+//! grey-σ band along a ray compose exactly as one piece whose optical depth is their sum:
+//! `I₁ + T₁·I₂ = (C/σ)(1 − T₁) + T₁(C/σ)(1 − T₂) = (C/σ)(1 − T₁T₂)`. So the tile buffer keeps a
+//! pending run per pixel (band, summed depth) and composites it with one `expm1` when the
+//! band changes, a general piece arrives, or the tile ends. Early termination is tested on the
+//! run's depth against `ln(max_c T_acc,c / threshold)`, the same condition as
+//! `T_acc < threshold` in every channel. In the paper scene this leaves about one `expm1` per
+//! pixel instead of one per fragment, and is more accurate, not less (the seam test's
+//! telescoping lengths now sum before the exponential).
 
 use crate::integrate::{expm1_nonpositive, BandKernel, Segment};
 

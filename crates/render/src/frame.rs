@@ -44,7 +44,9 @@ impl Default for RenderOptions {
         Self {
             compositing: Compositing::FrontToBack,
             termination: 1e-4,
-            tile_size: 32,
+            // 64 measured faster than 32 on the paper scene (fewer cell setups per cell; a
+            // 64² tile's buffers stay in L2) and no slower at 1024² with 1M tets.
+            tile_size: 64,
         }
     }
 }

@@ -8,6 +8,10 @@
 //! `1 − T` for all three channels. Limits are guarded: `L → 0` or `ρ → 0` give `I = 0, T = 1`
 //! exactly (and `1 − T` is computed as `−expm1(−D)`, accurate for tiny `D`), `σ_c = 0` gives
 //! the limit `I_c = C_c·s·L·ρ̄`, and a huge or infinite `D` gives `T = 0, I = C/σ` without NaN.
+//!
+//! The exponential is [`expm1_nonpositive`], a branch-free Cody–Waite + polynomial `expm1`
+//! within 2 ulp of libm's (tested), so loops over fragments vectorize. `BandKernel` holds a
+//! grey-σ band's constants (density slope, `s·σ`, `1/σ`) for the tile loop's batches.
 
 use crate::slicing::for_each_piece;
 use crate::transfer::{Band, ColorMode, TransferFunction};

@@ -23,6 +23,15 @@
 //! interpolated in world space (the accurate option of §4): for a linear field along the ray
 //! `f = f(eye) + τ·G(i, j)` with `G = ∇f·(forward + u·right + v·true_up)` affine.
 //!
+//! **Kernel.** Each row of a cell is narrowed to the span of its projected vertex hull
+//! (pair slopes precomputed per cell; exact coverage is still decided per pixel). A
+//! tetrahedron seen from outside has at most three entry and three exit planes: its pixels go
+//! through one fixed-size pass (planes padded with the identities of min / max, which leave
+//! every result bitwise unchanged), since rows on fine meshes are only a few pixels wide and
+//! per-face loops would cost more than the pixels. Other cells take per-face passes over the
+//! row. `k_ij` is tabulated once per tile. Covered pixels are compacted branch-free into
+//! [`Fragments`] for the tile loop to integrate in a batch.
+//!
 //! **Fill rule.** The plane of a shared face is computed once, canonically, so its two cells
 //! get bitwise-opposite planes ([`crate::cells::face_plane`]) and therefore bit-identical `w`
 //! (or `t`) at every pixel: one cell's exit is exactly the next cell's entry, lengths
