@@ -91,14 +91,22 @@ const CHUNK: usize = 4096;
 pub struct PowerSort<'m> {
     mesh: &'m TetMesh,
     origin: DVec3,
+    /// Tets in a spatially coherent order (Morton order of their centroids), so that the face
+    /// check's accesses to a neighbour's data mostly hit the cache. All per-tet arrays below
+    /// are indexed by *slot* in this order; `order[slot]` is the tet, `rank[tet]` its slot.
+    order: Vec<u32>,
+    rank: Vec<u32>,
+    /// Neighbour slots per slot, face `i` as in the mesh; a hull face names the sentinel slot
+    /// `num_tets`, whose key interval is separated from every finite one.
+    neighbors: Vec<[u32; 4]>,
     /// `C − origin` per tet.
     centers: Vec<DVec3>,
     /// Power of `origin` with respect to each circumsphere.
     powers: Vec<f64>,
     /// Rigorous bound on `‖centers[t] − (C − origin)‖∞` ([`crate::key`]).
     center_errors: Vec<f64>,
-    /// Bit `i` of `exact_faces[t]`: face `i` of `t` (towards a higher-numbered neighbour) is
-    /// not certified by the lemma and is always tested exactly.
+    /// Bit `i` of `exact_faces[slot]`: face `i` (towards a neighbour in a higher slot) is not
+    /// certified by the lemma and is always tested exactly.
     exact_faces: Vec<u8>,
     /// `≥ ‖a − origin‖₁` for every vertex `a`.
     h1: f64,
@@ -128,30 +136,63 @@ pub struct OrderStats {
     pub exact_tests: usize,
 }
 
-/// Per-view keys: `keys[t] = [k̂, B]`, the computed primary key of tet `t` and a bound on its
-/// distance from the exact key.
+/// How a view turns a tet's `(C', p)` into its primary key. The key pass and [`Keys::cmp`]
+/// both call [`KeyFn::eval`], so they see bit-identical keys.
+#[derive(Clone, Copy, Debug)]
+struct KeyFn {
+    /// `2(V − O)` for a perspective view.
+    v2: DVec3,
+    /// The direction of an orthographic view.
+    ortho: Option<DVec3>,
+}
+
+impl KeyFn {
+    #[inline]
+    fn eval(&self, center: DVec3, power: f64) -> f64 {
+        match self.ortho {
+            Some(d) => d.dot(center),
+            None => power - self.v2.dot(center),
+        }
+    }
+}
+
+/// Per-view keys. `intervals[t]` is an `f32` interval, scaled by a power of two and rounded
+/// outward, that contains both the computed key `k̂` of tet `t` and the exact key (`k̂ ± B`,
+/// module `key`). Eight bytes per tet keep the face check's random accesses cache-friendly;
+/// the `f64` key itself is recomputed where the sort's comparison needs it.
 struct Keys<'a> {
-    keys: Vec<[f64; 2]>,
+    intervals: Vec<[f32; 2]>,
+    key_fn: KeyFn,
     sorter: &'a PowerSort<'a>,
     view: View,
 }
 
 impl Keys<'_> {
-    /// Secondary key for exact primary ties (see the module docs).
-    fn secondary(&self, t: usize) -> (f64, f64) {
+    /// The computed primary key of the tet in `slot`.
+    #[inline]
+    fn key(&self, slot: usize) -> f64 {
+        self.key_fn
+            .eval(self.sorter.centers[slot], self.sorter.powers[slot])
+    }
+
+    /// Secondary key for exact primary ties (see the module docs), of the tet in `slot`.
+    fn secondary(&self, slot: usize) -> (f64, f64) {
         let s = self.sorter;
+        let t = s.order[slot] as usize;
         let centroid = s.mesh.tet_points(t).iter().copied().sum::<DVec3>() * 0.25 - s.origin;
         match self.view {
             View::Perspective { eye } => ((eye - s.origin - centroid).length_squared(), 0.0),
-            View::Orthographic { direction } => (s.powers[t], direction.dot(centroid)),
+            View::Orthographic { direction } => (s.powers[slot], direction.dot(centroid)),
         }
     }
 
-    /// The total order the sort produces: primary bits, secondary key, index.
+    /// The total order the sort produces on tets `x` and `y`: primary bits, secondary key,
+    /// tet index.
     fn cmp(&self, x: u32, y: u32) -> Ordering {
-        let (xi, yi) = (x as usize, y as usize);
-        key_bits(self.keys[xi][0])
-            .cmp(&key_bits(self.keys[yi][0]))
+        let rank = &self.sorter.rank;
+        let (xi, yi) = (rank[x as usize] as usize, rank[y as usize] as usize);
+        key_bits(self.key(xi))
+            .cmp(&key_bits(self.key(yi)))
             .then_with(|| {
                 let (sx, sy) = (self.secondary(xi), self.secondary(yi));
                 sx.0.total_cmp(&sy.0)
@@ -159,16 +200,20 @@ impl Keys<'_> {
                     .then(x.cmp(&y))
             })
     }
+}
 
-    /// Whether the computed keys of `x` and `y` are provably in the exact keys' order, by
-    /// more than their combined error bounds (so the exact keys differ and the sort got the
-    /// pair right).
-    #[inline]
-    fn separated(&self, x: u32, y: u32) -> bool {
-        let ([kx, bx], [ky, by]) = (self.keys[x as usize], self.keys[y as usize]);
-        // Rounding is monotone: fl(|kx − ky|) > fl(bx + by) implies the exact inequality.
-        (kx - ky).abs() > bx + by
-    }
+/// An `f32` strictly below `x`: `x` rounded to nearest, then one `f32` step down. It is
+/// below the `f64` `x` by at least half an `f32` ulp, so also below any real number that `x`
+/// approximates to within an `f64` ulp. (Unconditional, so branch-free; `NaN` stays `NaN`.)
+#[inline]
+fn f32_below(x: f64) -> f32 {
+    (x as f32).next_down()
+}
+
+/// Mirror of [`f32_below`].
+#[inline]
+fn f32_above(x: f64) -> f32 {
+    (x as f32).next_up()
 }
 
 impl<'m> PowerSort<'m> {
@@ -194,6 +239,12 @@ impl<'m> PowerSort<'m> {
             (lo - origin).abs().max((hi - origin).abs()).element_sum() * (1.0 + 1e-12)
         };
         let nt = mesh.num_tets();
+        let order = morton_order(mesh, lo, hi);
+        let mut rank = vec![0u32; nt];
+        for (slot, &t) in order.iter().enumerate() {
+            rank[t as usize] = slot as u32;
+        }
+        let mut neighbors = vec![[NO_NEIGHBOR; 4]; nt];
         let mut centers = vec![DVec3::ZERO; nt];
         let mut powers = vec![0.0; nt];
         let mut center_errors = vec![0.0; nt];
@@ -203,22 +254,34 @@ impl<'m> PowerSort<'m> {
             .zip(powers.par_chunks_mut(CHUNK))
             .zip(center_errors.par_chunks_mut(CHUNK))
             .zip(exact_faces.par_chunks_mut(CHUNK))
+            .zip(neighbors.par_chunks_mut(CHUNK))
             .enumerate()
-            .try_for_each(|(ci, (((cs, ps), es), fs))| {
+            .try_for_each(|(ci, ((((cs, ps), es), fs), ns))| {
                 for k in 0..cs.len() {
-                    let t = ci * CHUNK + k;
+                    let slot = ci * CHUNK + k;
+                    let t = order[slot] as usize;
                     let key = tet_key(mesh.tet_points(t), origin)
                         .ok_or(OrderError::FlatTet { tet: t as u32 })?;
                     cs[k] = key.center;
                     ps[k] = key.power;
                     es[k] = key.center_error;
-                    fs[k] = uncertified_faces(mesh, t);
+                    ns[k] = mesh.neighbors[t].map(|n| {
+                        if n == NO_NEIGHBOR {
+                            nt as u32
+                        } else {
+                            rank[n as usize]
+                        }
+                    });
+                    fs[k] = uncertified_faces(mesh, t, |n| rank[n as usize] as usize > slot);
                 }
                 Ok(())
             })?;
         Ok(PowerSort {
             mesh,
             origin,
+            order,
+            rank,
+            neighbors,
             centers,
             powers,
             center_errors,
@@ -260,9 +323,9 @@ impl<'m> PowerSort<'m> {
         direction: SortDirection,
     ) -> Result<VisibilityOrder, OrderError> {
         view.validate()?;
-        let (keys, mut pairs) = self.keys(view);
-        let mut cells = self.sorted(&keys, &mut pairs);
-        drop(pairs);
+        let (keys, mut items) = self.keys(view);
+        let mut cells = self.sorted(&keys, &mut items);
+        drop(items);
         let (mut violations, exact_tests) = self.violations(&keys, view);
         let mut stats = OrderStats {
             violations: violations.len(),
@@ -283,25 +346,31 @@ impl<'m> PowerSort<'m> {
     /// Keys and their bounds, and the quantized `(key, index)` items to sort.
     fn keys<'a>(&'a self, view: &View) -> (Keys<'a>, Vec<u64>) {
         let n = self.centers.len();
-        let mut keys = vec![[0.0f64; 2]; n];
-        let (v2, bound, ortho) = match *view {
+        let (key_fn, bound) = match *view {
             View::Perspective { eye } => {
                 let v2 = 2.0 * (eye - self.origin);
-                (v2, KeyBound::perspective(v2, self.h1), None)
+                let f = KeyFn { v2, ortho: None };
+                (f, KeyBound::perspective(v2, self.h1))
             }
-            View::Orthographic { direction } => (
-                DVec3::ZERO,
-                KeyBound::orthographic(direction),
-                Some(direction),
-            ),
+            View::Orthographic { direction } => {
+                let f = KeyFn {
+                    v2: DVec3::ZERO,
+                    ortho: Some(direction),
+                };
+                (f, KeyBound::orthographic(direction))
+            }
         };
-        let key_of = |t: usize| match ortho {
-            Some(d) => d.dot(self.centers[t]),
-            None => self.powers[t] - v2.dot(self.centers[t]),
-        };
-        let quantize = Quantizer::from_sample(n, key_of);
+        let quantize = Quantizer::from_sample(n, |t| key_fn.eval(self.centers[t], self.powers[t]));
+        // Scaling by a power of two is exact (for normal results), so it only moves the keys
+        // into f32's range.
+        let scale = quantize.f32_scale();
+        let mut intervals = vec![[0.0f32; 2]; n + 1];
+        // The hull sentinel: above every finite interval, so hull faces are skipped by the
+        // separation test (and explicitly in the slow path).
+        intervals[n] = [f32::INFINITY, f32::INFINITY];
         let mut items = vec![0u64; n];
-        keys.par_chunks_mut(CHUNK)
+        intervals[..n]
+            .par_chunks_mut(CHUNK)
             .zip(items.par_chunks_mut(CHUNK))
             .enumerate()
             .for_each(|(ci, (out, its))| {
@@ -316,18 +385,16 @@ impl<'m> PowerSort<'m> {
                     .zip(cs.iter().zip(ps.iter().zip(es)))
                     .enumerate()
                 {
-                    // The same expressions as `key_of`.
-                    let key = match ortho {
-                        Some(d) => d.dot(*c),
-                        None => p - v2.dot(*c),
-                    };
-                    *o = [key, bound.bound(e, *c, key)];
-                    *it = item(quantize.apply(key), (base + k) as u32);
+                    let key = key_fn.eval(*c, p);
+                    let b = bound.bound(e, *c, key);
+                    *o = [f32_below((key - b) * scale), f32_above((key + b) * scale)];
+                    *it = item(quantize.apply(key), self.order[base + k]);
                 }
             });
         (
             Keys {
-                keys,
+                intervals,
+                key_fn,
                 sorter: self,
                 view: *view,
             },
@@ -360,12 +427,13 @@ impl<'m> PowerSort<'m> {
 
     /// Every interior face whose exact constraint the order of [`Keys::cmp`] breaks, as
     /// `(front, back)`, and the number of faces that needed the exact test. A face is skipped
-    /// when it is certified ([`PowerSort::new`]) and its keys are [`Keys::separated`]: then
+    /// when it is certified ([`PowerSort::new`]) and its key intervals are disjoint: then
     /// the lemma says the exact keys are in the exact side test's order, and the sort followed
     /// them.
     fn violations(&self, keys: &Keys<'_>, view: &View) -> (Vec<(u32, u32)>, usize) {
         let mesh = self.mesh;
-        let per_chunk: Vec<(Vec<(u32, u32)>, usize)> = mesh
+        let hull = self.centers.len() as u32;
+        let per_chunk: Vec<(Vec<(u32, u32)>, usize)> = self
             .neighbors
             .par_chunks(CHUNK)
             .enumerate()
@@ -373,16 +441,27 @@ impl<'m> PowerSort<'m> {
                 let mut found = Vec::new();
                 let mut tested = 0;
                 for (k, row) in rows.iter().enumerate() {
-                    let t = (ci * CHUNK + k) as u32;
-                    let uncertified = self.exact_faces[t as usize];
-                    for (i, &n) in row.iter().enumerate() {
-                        if n == NO_NEIGHBOR || n < t {
-                            continue;
-                        }
-                        if uncertified & (1 << i) == 0 && keys.separated(t, n) {
+                    let slot = (ci * CHUNK + k) as u32;
+                    // Branch-free over the four faces: which need the exact test? Disjoint
+                    // intervals mean the exact keys differ, and so do the computed keys, in
+                    // the same order (each interval holds both), so the sort got the pair in
+                    // the exact keys' order. `NaN` intervals are never disjoint.
+                    let [xl, xh] = keys.intervals[slot as usize];
+                    let mut need = self.exact_faces[slot as usize];
+                    for (i, &ns) in row.iter().enumerate() {
+                        let [yl, yh] = keys.intervals[ns as usize];
+                        let separated = (xh < yl) | (yh < xl);
+                        need |= u8::from((ns > slot) & !separated) << i;
+                    }
+                    if need == 0 {
+                        continue;
+                    }
+                    for (i, &ns) in row.iter().enumerate() {
+                        if need & (1 << i) == 0 || ns == hull {
                             continue;
                         }
                         tested += 1;
+                        let (t, n) = (self.order[slot as usize], self.order[ns as usize]);
                         let [a, b, c] = mesh.face_vertices(t as usize, i);
                         let p = &mesh.points;
                         let (front, back) =
@@ -518,6 +597,8 @@ impl<'m> PowerSort<'m> {
 struct Quantizer {
     lo: f64,
     scale: f64,
+    /// Largest magnitude of the bulk of the keys.
+    magnitude: f64,
 }
 
 impl Quantizer {
@@ -554,7 +635,23 @@ impl Quantizer {
         } else {
             0.0
         };
-        Quantizer { lo, scale }
+        Quantizer {
+            lo,
+            scale,
+            magnitude: lo.abs().max(hi.abs()),
+        }
+    }
+
+    /// A power of two that brings the bulk of the keys near 1 (so their `f32` intervals
+    /// neither overflow nor underflow).
+    fn f32_scale(&self) -> f64 {
+        if self.magnitude > 0.0 && self.magnitude.is_finite() {
+            let e = ((self.magnitude.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+            let e = e.clamp(-1000, 1000);
+            f64::from_bits(((1023 - e) as u64) << 52)
+        } else {
+            1.0
+        }
     }
 
     #[inline]
@@ -570,7 +667,7 @@ impl Quantizer {
     }
 }
 
-/// Bit mask of the faces `i` of `t` towards a higher-numbered neighbour `n` for which the
+/// Bit mask of the faces `i` of `t` towards a neighbour `n` with `visit(n)` for which the
 /// lemma is *not* certified. Certified means, exactly: the neighbour contains the face's three
 /// vertices, its fourth vertex `d` lies strictly on the outer side of the face (as `t` orients
 /// it), and `d` is not strictly inside `t`'s circumsphere. Then `g(V, t) − g(V, n)` is an
@@ -578,12 +675,12 @@ impl Quantizer {
 /// `λ·orient3d(face, V)` with `λ ≥ 0`: the eye strictly on `t`'s side gives `g(V, t) ≤
 /// g(V, n)`, with equality for every `V` only when the two spheres coincide (then the keys tie
 /// exactly, are never separated, and the face is tested anyway).
-fn uncertified_faces(mesh: &TetMesh, t: usize) -> u8 {
+fn uncertified_faces(mesh: &TetMesh, t: usize, visit: impl Fn(u32) -> bool) -> u8 {
     let p = mesh.tet_points(t);
     let orientation = orient3d(p[0], p[1], p[2], p[3]);
     let mut mask = 0u8;
     for (i, &n) in mesh.neighbors[t].iter().enumerate() {
-        if n == NO_NEIGHBOR || (n as usize) < t {
+        if n == NO_NEIGHBOR || !visit(n) {
             continue;
         }
         let face = mesh.face_vertices(t, i);
@@ -614,4 +711,36 @@ fn uncertified_faces(mesh: &TetMesh, t: usize) -> u8 {
         }
     }
     mask
+}
+
+/// Tet indices sorted by the Morton code of their centroids in the box `[lo, hi]`, then by
+/// index (deterministic).
+fn morton_order(mesh: &TetMesh, lo: DVec3, hi: DVec3) -> Vec<u32> {
+    /// Spreads the low 21 bits of `x` to every third bit.
+    fn spread(x: u64) -> u64 {
+        let mut x = x & 0x1f_ffff;
+        x = (x | x << 32) & 0x1f00000000ffff;
+        x = (x | x << 16) & 0x1f0000ff0000ff;
+        x = (x | x << 8) & 0x100f00f00f00f00f;
+        x = (x | x << 4) & 0x10c30c30c30c30c3;
+        (x | x << 2) & 0x1249249249249249
+    }
+    let extent = hi - lo;
+    let scale = DVec3::select(
+        extent.cmpgt(DVec3::ZERO),
+        DVec3::splat(2_097_151.0) / extent,
+        DVec3::ZERO,
+    );
+    let mut codes: Vec<(u64, u32)> = (0..mesh.num_tets())
+        .into_par_iter()
+        .map(|t| {
+            let c = mesh.tet_points(t).iter().copied().sum::<DVec3>() * 0.25;
+            // Saturating casts; NaN (impossible for finite points) would give 0.
+            let q = ((c - lo) * scale).clamp(DVec3::ZERO, DVec3::splat(2_097_151.0));
+            let code = spread(q.x as u64) | spread(q.y as u64) << 1 | spread(q.z as u64) << 2;
+            (code, t as u32)
+        })
+        .collect();
+    codes.par_sort_unstable();
+    codes.into_par_iter().map(|(_, t)| t).collect()
 }

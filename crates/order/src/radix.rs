@@ -2,10 +2,11 @@
 //! LSD radix sort on the top 32 bits (three 11-bit passes over 8-byte items), run on halves in
 //! parallel and merged, and a `rayon` comparison sort to compare against.
 //!
-//! Both produce the same order: ascending quantized key, ties by ascending cell index (the
-//! radix sort is stable and its input is in index order; items are distinct). The caller
-//! quantizes monotonically and re-sorts runs of equal quantized keys by the full comparison,
-//! so the final order does not depend on the quantization ([`crate::power`]).
+//! Both sort by the quantized key. Ties keep their input order in the radix sort (it is
+//! stable) and go by the low 32 bits in the comparison sort, so the two agree exactly when the
+//! input is in ascending low-bits order (the tests); [`crate::PowerSort`] feeds them in its
+//! spatial slot order and re-sorts every run of equal quantized keys by its full comparison,
+//! so its final order does not depend on the algorithm, the quantization or the threads.
 
 use rayon::prelude::*;
 
@@ -42,11 +43,12 @@ const SHIFTS: [u32; 3] = [32, 43, 54];
 const PARALLEL_MIN: usize = 1 << 15;
 
 /// `(quantized key << 32) | cell index`.
+#[inline]
 pub(crate) fn item(quantized: u32, cell: u32) -> u64 {
     (u64::from(quantized) << 32) | u64::from(cell)
 }
 
-/// Sorts `items` ascending (by quantized key, then cell index) with `algorithm`, using
+/// Sorts `items` by quantized key (ties: see the module docs) with `algorithm`, using
 /// `scratch` as a buffer.
 pub(crate) fn sort_items(items: &mut Vec<u64>, scratch: &mut Vec<u64>, algorithm: SortAlgorithm) {
     match algorithm {
