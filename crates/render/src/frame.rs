@@ -203,12 +203,20 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
             if tf.is_transparent_on(lo, hi) {
                 return Fate::Transparent;
             }
-            let mut cc = [DVec3::ZERO; 64];
-            let n = verts.len().min(64);
-            for (dst, &v) in cc.iter_mut().zip(verts) {
-                *dst = cam[v as usize];
-            }
-            match screen_bounds(camera, &cc[..n]) {
+            // A small stack array for tetrahedra and boxes (zeroing a large one per cell
+            // cost more than the bounds themselves at 1M cells).
+            let mut cc = [DVec3::ZERO; 8];
+            let heap: Vec<DVec3>;
+            let cc: &[DVec3] = if verts.len() <= cc.len() {
+                for (dst, &v) in cc.iter_mut().zip(verts) {
+                    *dst = cam[v as usize];
+                }
+                &cc[..verts.len()]
+            } else {
+                heap = verts.iter().map(|&v| cam[v as usize]).collect();
+                &heap
+            };
+            match screen_bounds(camera, cc) {
                 Some(r) => Fate::Drawn(c, r),
                 None => Fate::Outside,
             }
