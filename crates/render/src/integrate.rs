@@ -9,7 +9,7 @@
 //! exactly (and `1 − T` is computed as `−expm1(−D)`, accurate for tiny `D`), `σ_c = 0` gives
 //! the limit `I_c = C_c·s·L·ρ̄`, and a huge or infinite `D` gives `T = 0, I = C/σ` without NaN.
 //!
-//! The exponential is [`expm1_nonpositive`], a branch-free Cody–Waite + polynomial `expm1`
+//! The exponential is `expm1_nonpositive`, a branch-free Cody–Waite + polynomial `expm1`
 //! within 2 ulp of libm's (tested), so loops over fragments vectorize. `BandKernel` holds a
 //! grey-σ band's constants (density slope, `s·σ`, `1/σ`) for the tile loop's batches.
 

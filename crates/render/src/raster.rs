@@ -30,7 +30,7 @@
 //! every result bitwise unchanged), since rows on fine meshes are only a few pixels wide and
 //! per-face loops would cost more than the pixels. Other cells take per-face passes over the
 //! row. `k_ij` is tabulated once per tile. Covered pixels are compacted branch-free into
-//! [`Fragments`] for the tile loop to integrate in a batch.
+//! `Fragments` for the tile loop to integrate in a batch.
 //!
 //! **Fill rule.** The plane of a shared face is computed once, canonically, so its two cells
 //! get bitwise-opposite planes ([`crate::cells::face_plane`]) and therefore bit-identical `w`
