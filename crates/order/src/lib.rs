@@ -77,6 +77,7 @@ mod key;
 pub mod mpvo;
 pub mod power;
 mod radix;
+mod spatial;
 mod view;
 
 use tetcloud_geom::DVec3;

@@ -6,7 +6,12 @@
 //!    Faces are independent, so this pass runs in parallel.
 //! 2. Knuth's topological sort: count each cell's incoming edges, queue the cells with none,
 //!    and output the queue in order, decrementing the counts behind each output cell. The
-//!    output vector *is* the FIFO queue. `O(cells + faces)`.
+//!    output vector *is* the FIFO queue. `O(cells + faces)`. Cells are numbered internally in
+//!    Morton order of their centroids ([`Mpvo::new`]), so the wavefront's random accesses
+//!    mostly hit the cache; the initial queue and ties follow that internal order, so the
+//!    result is deterministic (and the same on any number of threads). One parallel pass
+//!    resolves each cell's face slots into successors and an in-degree first, so the
+//!    sequential loop touches nothing else.
 //! 3. If the queue runs dry early, the cells left all have a remaining predecessor, so walking
 //!    predecessors must revisit a cell: that closed walk is reported as a [`Cycle`].
 //!
@@ -15,11 +20,12 @@
 //! non-convex mesh is refused instead of being ordered silently wrong.
 
 use rayon::prelude::*;
-use tetcloud_geom::Orientation;
+use tetcloud_geom::{DVec3, Orientation};
 
 use crate::boundary::{boundary_report, BoundaryReport};
 use crate::cells::NO_CELL;
 use crate::cycle::find_cycle;
+use crate::spatial::morton_order;
 use crate::{CellMesh, Cycle, OrderError, SortDirection, View};
 
 /// What to do with a mesh whose boundary is not convex.
@@ -38,6 +44,9 @@ const NONE: u8 = 0;
 const OWNER_FIRST: u8 = 1;
 const NEIGHBOR_FIRST: u8 = 2;
 
+/// Cells per parallel work item when resolving slots.
+const CELL_BLOCK: usize = 4096;
+
 /// Set in a [`Mpvo`] slot when the slot's cell owns the face.
 const OWNER_BIT: u32 = 1 << 31;
 
@@ -47,8 +56,12 @@ pub struct Mpvo<'m> {
     mesh: &'m CellMesh,
     boundary: BoundaryReport,
     policy: BoundaryPolicy,
-    /// Per cell, CSR like [`CellMesh::cell_faces`]: `(face, other cell | OWNER_BIT if this cell
-    /// owns the face)`, so the sort never looks up `face_cells`.
+    /// Cells in a spatially coherent order (Morton order of their centroids), so that the
+    /// queue loop's accesses to neighbours mostly hit the cache: internal id `k` is cell
+    /// `order[k]`. The slots below use internal ids throughout.
+    order: Vec<u32>,
+    /// Per internal cell, CSR like [`CellMesh::cell_faces`]: `(face, other internal cell |
+    /// OWNER_BIT if this cell owns the face)`, so the sort never looks up `face_cells`.
     slots: Vec<(u32, u32)>,
     offsets: Vec<u32>,
 }
@@ -68,16 +81,30 @@ impl<'m> Mpvo<'m> {
     #[must_use]
     pub fn new(mesh: &'m CellMesh) -> Self {
         let nc = mesh.num_cells();
+        let (lo, hi) = mesh.points().iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        let order = morton_order(nc, lo, hi, |c| mesh.cell_centroid(c));
+        let mut rank = vec![0u32; nc];
+        for (k, &c) in order.iter().enumerate() {
+            rank[c as usize] = k as u32;
+        }
         let mut offsets = Vec::with_capacity(nc + 1);
         offsets.push(0u32);
         let mut slots = Vec::new();
-        for c in 0..nc {
+        for &c in &order {
+            let c = c as usize;
             for &f in mesh.cell_faces(c) {
                 let [o, n] = mesh.face_cells(f as usize);
                 if n == NO_CELL {
                     continue;
                 }
-                let entry = if o as usize == c { n | OWNER_BIT } else { o };
+                let entry = if o as usize == c {
+                    rank[n as usize] | OWNER_BIT
+                } else {
+                    rank[o as usize]
+                };
                 slots.push((f, entry));
             }
             offsets.push(slots.len() as u32);
@@ -86,12 +113,13 @@ impl<'m> Mpvo<'m> {
             mesh,
             boundary: boundary_report(mesh),
             policy: BoundaryPolicy::default(),
+            order,
             slots,
             offsets,
         }
     }
 
-    /// Interior-face slots of cell `c`.
+    /// Interior-face slots of internal cell `c`.
     #[inline]
     fn slots(&self, c: usize) -> &[(u32, u32)] {
         &self.slots[self.offsets[c] as usize..self.offsets[c + 1] as usize]
@@ -169,23 +197,55 @@ impl<'m> Mpvo<'m> {
             };
             (other, rel)
         };
-        let mut indegree: Vec<u32> = (0..nc)
-            .into_par_iter()
-            .map(|c| {
-                self.slots(c)
-                    .iter()
-                    .filter(|&&s| relation(s).1 == Some(false))
-                    .count() as u32
-            })
-            .collect();
+        // One parallel pass over cells resolves every slot: `succ[slot]` is the other cell
+        // when the slot's cell comes first across the face (else `NO_CELL`), and the cell's
+        // in-degree counts the slots where it comes second. The sequential queue loop then
+        // reads only `succ` and `indegree`, never `dirs` or the faces.
+        let mut succ = vec![NO_CELL; self.slots.len()];
+        let mut indegree = vec![0u32; nc];
+        {
+            // Split `succ` at cell-block boundaries, so each block writes its own slots.
+            let mut blocks: Vec<(usize, &mut [u32], &mut [u32])> = Vec::new();
+            let (mut rest_s, mut rest_d) = (&mut succ[..], &mut indegree[..]);
+            let mut c0 = 0;
+            while c0 < nc {
+                let c1 = (c0 + CELL_BLOCK).min(nc);
+                let len = (self.offsets[c1] - self.offsets[c0]) as usize;
+                let (s_here, s_next) = std::mem::take(&mut rest_s).split_at_mut(len);
+                let (d_here, d_next) = std::mem::take(&mut rest_d).split_at_mut(c1 - c0);
+                blocks.push((c0, s_here, d_here));
+                (rest_s, rest_d) = (s_next, d_next);
+                c0 = c1;
+            }
+            blocks.into_par_iter().for_each(|(c0, succ, indegree)| {
+                let base = self.offsets[c0] as usize;
+                for (k, d) in indegree.iter_mut().enumerate() {
+                    let c = c0 + k;
+                    let range = self.offsets[c] as usize..self.offsets[c + 1] as usize;
+                    let mut count = 0;
+                    for (out, &slot) in succ[range.start - base..range.end - base]
+                        .iter_mut()
+                        .zip(&self.slots[range])
+                    {
+                        match relation(slot) {
+                            (other, Some(true)) => *out = other,
+                            (_, Some(false)) => count += 1,
+                            _ => {}
+                        }
+                    }
+                    *d = count;
+                }
+            });
+        }
         let mut queue: Vec<u32> = Vec::with_capacity(nc);
         queue.extend((0..nc as u32).filter(|&c| indegree[c as usize] == 0));
         let mut head = 0;
         while head < queue.len() {
-            let c = queue[head];
+            let c = queue[head] as usize;
             head += 1;
-            for &s in self.slots(c as usize) {
-                if let (b, Some(true)) = relation(s) {
+            let range = self.offsets[c] as usize..self.offsets[c + 1] as usize;
+            for &b in &succ[range] {
+                if b != NO_CELL {
                     let d = &mut indegree[b as usize];
                     *d -= 1;
                     if *d == 0 {
@@ -205,18 +265,19 @@ impl<'m> Mpvo<'m> {
                     }
                 }
             });
-            let cells = cycle.into_iter().map(|c| c as u32).collect();
+            let cells = cycle.into_iter().map(|c| self.order[c]).collect();
             return Err(OrderError::Cycle(Cycle::new(
                 cells,
                 |c| mesh.cell_centroid(c as usize),
                 nc - queue.len(),
             )));
         }
+        let mut cells: Vec<u32> = queue.par_iter().map(|&k| self.order[k as usize]).collect();
         if direction == SortDirection::BackToFront {
-            queue.reverse();
+            cells.reverse();
         }
         Ok(MpvoOrder {
-            cells: queue,
+            cells,
             warped_faces: warped,
         })
     }

@@ -64,6 +64,7 @@ use tetcloud_geom::{insphere, orient3d, DVec3, Orientation, SphereSide, TetMesh,
 use crate::cycle::find_cycle;
 use crate::key::{tet_key, KeyBound};
 use crate::radix::{item, key_bits, sort_items, SortAlgorithm};
+use crate::spatial::morton_order;
 use crate::{Cycle, OrderError, SortDirection, View};
 
 /// Tets per parallel work item in the key and check passes.
@@ -239,7 +240,9 @@ impl<'m> PowerSort<'m> {
             (lo - origin).abs().max((hi - origin).abs()).element_sum() * (1.0 + 1e-12)
         };
         let nt = mesh.num_tets();
-        let order = morton_order(mesh, lo, hi);
+        let order = morton_order(nt, lo, hi, |t| {
+            mesh.tet_points(t).iter().copied().sum::<DVec3>() * 0.25
+        });
         let mut rank = vec![0u32; nt];
         for (slot, &t) in order.iter().enumerate() {
             rank[t as usize] = slot as u32;
@@ -711,36 +714,4 @@ fn uncertified_faces(mesh: &TetMesh, t: usize, visit: impl Fn(u32) -> bool) -> u
         }
     }
     mask
-}
-
-/// Tet indices sorted by the Morton code of their centroids in the box `[lo, hi]`, then by
-/// index (deterministic).
-fn morton_order(mesh: &TetMesh, lo: DVec3, hi: DVec3) -> Vec<u32> {
-    /// Spreads the low 21 bits of `x` to every third bit.
-    fn spread(x: u64) -> u64 {
-        let mut x = x & 0x1f_ffff;
-        x = (x | x << 32) & 0x1f00000000ffff;
-        x = (x | x << 16) & 0x1f0000ff0000ff;
-        x = (x | x << 8) & 0x100f00f00f00f00f;
-        x = (x | x << 4) & 0x10c30c30c30c30c3;
-        (x | x << 2) & 0x1249249249249249
-    }
-    let extent = hi - lo;
-    let scale = DVec3::select(
-        extent.cmpgt(DVec3::ZERO),
-        DVec3::splat(2_097_151.0) / extent,
-        DVec3::ZERO,
-    );
-    let mut codes: Vec<(u64, u32)> = (0..mesh.num_tets())
-        .into_par_iter()
-        .map(|t| {
-            let c = mesh.tet_points(t).iter().copied().sum::<DVec3>() * 0.25;
-            // Saturating casts; NaN (impossible for finite points) would give 0.
-            let q = ((c - lo) * scale).clamp(DVec3::ZERO, DVec3::splat(2_097_151.0));
-            let code = spread(q.x as u64) | spread(q.y as u64) << 1 | spread(q.z as u64) << 2;
-            (code, t as u32)
-        })
-        .collect();
-    codes.par_sort_unstable();
-    codes.into_par_iter().map(|(_, t)| t).collect()
 }

@@ -438,3 +438,30 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn mpvo_result_is_identical_on_one_and_several_threads() {
+    let mesh = tetcloud_delaunay::triangulate(random_points(31, 20_000, 1.0, DVec3::ZERO))
+        .expect("triangulable")
+        .mesh;
+    let cells = CellMesh::from_tet_mesh(&mesh).expect("cells");
+    let view = View::Perspective {
+        eye: DVec3::new(0.1, -0.2, 0.05),
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool")
+            .install(|| {
+                Mpvo::new(&cells)
+                    .order(&view, SortDirection::FrontToBack)
+                    .expect("acyclic")
+                    .cells
+            })
+    };
+    let one = run(1);
+    check_cell_order(&cells, &view, &one, SortDirection::FrontToBack).expect("valid");
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+}
