@@ -41,6 +41,13 @@
 //! | min wall time of 2–3 runs (`frame_timing big`) | 3.2 s | 0.58–0.94 s |
 //! | criterion mean (`TETCLOUD_BENCH_BIG=1`, 10 samples) | 3.6 s (earlier notes) | 1.37 s |
 //!
+//! `tetcloud render data/torus_lattice.csv --scene examples/fig1a_torus.toml --threads 2
+//! --timings` (mixture colours, two bands, 3.9M fragments; order included): `render:`
+//! 0.197–0.220 s before, 0.134–0.178 s now (3 interleaved pairs), identical PNG. Mixture mode
+//! cannot use depth runs (each piece has its own average colour), and two bands split more
+//! fragments, so this scene gains less; `integrate_band`/`integrate_segment` on the split and
+//! second-band fragments are ~20% of its profile.
+//!
 //! Where the time went, and what changed:
 //!
 //! * `expm1` (libm, 17%) → [`integrate`]'s branch-free `expm1_nonpositive`; and front to back
