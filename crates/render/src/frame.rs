@@ -18,7 +18,7 @@ use thiserror::Error;
 use crate::camera::Camera;
 use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
-use crate::integrate::{integrate_band, integrate_segment, BandKernel};
+use crate::integrate::{integrate_band, integrate_segment_with, BandKernel};
 use crate::output::Image;
 use crate::raster::{
     scan_cell, screen_bounds, CellSetup, Fragments, PixelRect, SetupError, TileScan, View,
@@ -445,7 +445,7 @@ fn render_tile<M: ConvexCells + ?Sized>(
                         if kern.contains(f_in[q], f_out[q]) {
                             kern.segment(em1[q], tf.mode(), f_in[q], f_out[q])
                         } else {
-                            integrate_segment(tf, len[q], f_in[q], f_out[q])
+                            integrate_segment_with(tf, kernels, len[q], f_in[q], f_out[q])
                         }
                     },
                     kernels,
@@ -455,7 +455,7 @@ fn render_tile<M: ConvexCells + ?Sized>(
             }
             None => buf.add_all(
                 pix,
-                |q| integrate_segment(tf, len[q], f_in[q], f_out[q]),
+                |q| integrate_segment_with(tf, kernels, len[q], f_in[q], f_out[q]),
                 kernels,
                 mode,
                 thr,

@@ -306,6 +306,31 @@ pub fn integrate_segment(tf: &TransferFunction, length: f64, f_in: f64, f_out: f
     acc
 }
 
+/// [`integrate_segment`] with the frame's band kernels: a segment inside one grey band takes
+/// the band's precomputed constants and the branch-free exponential; anything else (a split,
+/// a per-channel σ) goes the general way.
+#[inline]
+pub(crate) fn integrate_segment_with(
+    tf: &TransferFunction,
+    kernels: &[Option<BandKernel>],
+    length: f64,
+    f_in: f64,
+    f_out: f64,
+) -> Segment {
+    let (lo, hi) = if f_in <= f_out {
+        (f_in, f_out)
+    } else {
+        (f_out, f_in)
+    };
+    if let Some(k) = tf.band_index(lo) {
+        if let (true, Some(kern)) = (hi < tf.bands()[k].range[1], &kernels[k]) {
+            let em1 = expm1_nonpositive(-kern.depth(length, f_in, f_out));
+            return kern.segment(em1, tf.mode(), f_in, f_out);
+        }
+    }
+    integrate_segment(tf, length, f_in, f_out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
