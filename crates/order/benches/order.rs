@@ -1,6 +1,8 @@
-//! Visibility ordering of ~1M cells: the power sort (key + sort + exact check + repair) with
-//! both sort algorithms, a plain `sort_unstable_by` baseline on the same keys, and MPVO on
-//! tets and on a 100³ hexahedral grid.
+//! Visibility ordering of ~1M cells: the power sort (keys with error bounds + sort + exact
+//! check of the faces the keys cannot vouch for + repair) with both sort algorithms, a plain
+//! `sort_unstable_by` baseline on the same keys, and MPVO on tets and on a 100³ hexahedral
+//! grid. Measured numbers are in the crate docs; under a noisy shared machine the minimum of
+//! `examples/order_timing.rs` is the steadier figure.
 #![allow(missing_docs)]
 
 #[path = "../tests/common/mod.rs"]

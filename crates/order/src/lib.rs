@@ -6,8 +6,11 @@
 //! * [`PowerSort`], for Delaunay tetrahedralizations: sort tets by the power distance
 //!   `g(V, A) = ‖V − C_A‖² − r_A²` of the eye `V` to their circumspheres (Edelsbrunner's
 //!   acyclicity lemma, §7), or by `d·C_A` for an orthographic direction `d`. Keys are floats,
-//!   so the sorted order is then *checked face by face with exact predicates and repaired*
-//!   (see [`power`]): the result is exact whatever the rounding, ties or slivers did.
+//!   so every face the keys cannot vouch for is *checked with exact predicates and the order
+//!   repaired* (see [`power`]): faces certified locally Delaunay once, whose keys differ by
+//!   more than their rigorous rounding bounds, are provably right already (Edelsbrunner's
+//!   lemma); all others get the exact test. The result is exact whatever the rounding, ties
+//!   or slivers did.
 //! * [`Mpvo`], for any mesh of convex cells ([`CellMesh`]: tets from a file, hexahedra of a
 //!   grid): build the "in front of" graph across shared faces with exact plane tests and sort it
 //!   topologically with Knuth's queue (see [`mpvo`]); cycles are reported as [`Cycle`]s and
@@ -28,34 +31,41 @@
 //! * All geometry comes from `tetcloud-geom` (`orient3d`, `circumsphere`, `collinear`). The one
 //!   new predicate, [`exact::orient3d_direction`], lives in its own module until it moves to
 //!   geom.
-//! * Keys are sorted as `(bits, index)` pairs by an 11-bit LSD radix sort on two halves in
-//!   parallel plus a parallel merge ([`SortAlgorithm::Radix`]), or by `rayon`'s comparison sort
-//!   ([`SortAlgorithm::ParallelComparison`]). Both give the same order.
+//! * Keys are quantized monotonically to 32 bits and packed with the tet index into a `u64`,
+//!   sorted by a three-pass 11-bit LSD radix sort on two halves in parallel plus a parallel
+//!   merge ([`SortAlgorithm::Radix`]) or by `rayon`'s comparison sort
+//!   ([`SortAlgorithm::ParallelComparison`]); runs of equal quantized keys are re-sorted by the
+//!   full comparison. Both give the same order, on any number of threads.
+//! * Per-tet data of both methods is stored in Morton order of the centroids (module
+//!   `spatial`), so neighbour accesses mostly hit the cache; results do not depend on it
+//!   beyond MPVO's documented queue order.
 //! * Everything view-independent (circumspheres, adjacency checks, the boundary check) is done
 //!   once in [`PowerSort::new`] / [`Mpvo::new`].
 //!
 //! # Performance
 //!
-//! `cargo bench -p tetcloud-order`, a 1.04M-tet Delaunay mesh of 155k random points, on the
-//! shared 2-core machine under a load average of 4–4.8 (other engineers' builds: parallel
-//! passes got little of the second core, so these are pessimistic):
+//! A 1.04M-tet Delaunay mesh of 155k random points, 2 rayon threads on the shared 2-core
+//! machine with other engineers' builds running (load average 2.3–6). Two measurements:
+//! `cargo run --release -p tetcloud-order --example order_timing` (minimum of 10–15 runs, the
+//! robust statistic under this noise) and `cargo bench -p tetcloud-order` (criterion means).
 //!
-//! | what | time |
-//! |---|---|
-//! | `PowerSort::new` (circumspheres, adjacency check; once per mesh) | 218–248 ms |
-//! | `order`, key + sort + exact check of all 2M faces, radix | 157–215 ms |
-//! | `order`, same with `rayon` comparison sort | 137–289 ms |
-//! | baseline: keys + sequential `sort_unstable_by`, no check | 45–51 ms |
-//! | MPVO, 1M tets (`CellMesh::from_tet_mesh`) | ~206–225 ms |
-//! | MPVO, 1M hexahedra (100³ grid) | ~198–219 ms |
+//! | what | min of runs | criterion mean |
+//! |---|---|---|
+//! | `PowerSort::new` (once per mesh: circumspheres with bounds, Morton order, exact local Delaunay certificate of every face) | 214–498 ms (was 177–285) | 644 ms |
+//! | `order`, radix (key + bound, sort, check, repair) | 16–35 ms | 38–46 ms |
+//! | `order`, `rayon` comparison sort | 29–67 ms | 52–59 ms |
+//! | baseline: keys + sequential `sort_unstable_by`, no check | 43–64 ms | 55 ms |
+//! | MPVO, 1M tets (`CellMesh::from_tet_mesh`) | 104–166 ms | 162–192 ms |
+//! | MPVO, 1M hexahedra (100³ grid) | — | 103–107 ms |
 //!
-//! The exact check of every interior face (one filtered `orient3d` per face, ~95 ms of the
-//! total here) dominates; no random 1M-tet view needed any repair (0 violations), but the check
-//! is what makes that a guarantee rather than a hope. These miss the targets (60 ms,
-//! 150 ms). The planned fix: certify every face locally Delaunay once in [`PowerSort::new`]
-//! (exact `insphere`), keep a rigorous per-tet error bound on the key, and run the exact
-//! `orient3d` only for faces whose keys are closer than their bounds (by Edelsbrunner's
-//! lemma the key order is then provably right for all the others).
+//! So the exact power sort now takes about 0.3–0.8× the time of the plain baseline sort, which
+//! checks nothing. Of a random view's 2M interior faces, 100–120 need an exact test (the rest
+//! are certified by the lemma and their separated key intervals); none needed repair. Single
+//! threaded, the phases are about 9 ms (keys and bounds), 12 ms (sort) and 7 ms (check). The
+//! version before this design (every face tested exactly, tet order) measured 54–126 ms for
+//! `order` and 128–222 ms for MPVO (MPVO after: 104–166 ms) in the same harness, interleaved with these runs.
+//! `PowerSort::new` got slower (the certificate costs an exact `insphere` and `orient3d` per
+//! face, the Morton order a parallel sort): it is paid once per mesh.
 //!
 //! # Limitations
 //!

@@ -33,10 +33,12 @@
 //! (Edelsbrunner's lemma, §7): the cell on the eye's side has the smaller *exact* key, with
 //! equality for every eye only when the two spheres coincide, and on the face's plane. Every
 //! key also carries a rigorous bound `B` on its rounding error, circumcentre included
-//! (module `key`). So when `|k̂_A − k̂_B| > B_A + B_B` the exact keys differ in the same
-//! order, the sort followed it, and the face is right without an exact test. All other faces
-//! — uncertified ones, cospherical ties, eyes on or within rounding of the face's plane — get
-//! the exact side test below. On a random 1M-tet mesh no face of a generic view needs one.
+//! (module `key`). So when the intervals `k̂_A ± B_A` and `k̂_B ± B_B` are disjoint, the exact
+//! keys differ in the same order as the computed ones, the sort followed it, and the face is
+//! right without an exact test. All other faces — uncertified ones, cospherical ties, eyes on
+//! or within rounding of the face's plane — get the exact side test below. The intervals are
+//! kept as outward-rounded `f32` pairs (8 bytes per tet): on a random 1M-tet mesh about 100 of
+//! a generic view's 2M interior faces then need the exact test.
 //!
 //! # Why the result is exact anyway
 //!
