@@ -2,6 +2,8 @@
 //!
 //! * [`predicates`]: exact `orient3d` / `insphere` with typed signs and Simulation of Simplicity.
 //!   This module is the only caller of the `robust` crate.
+//! * [`direction`]: exact `orient3d_direction`, the sign of a plane normal against a
+//!   direction (orthographic views), with its own small expansion arithmetic.
 //! * [`mesh`]: [`TetMesh`], the one tetrahedral mesh type used from triangulation to rendering.
 //! * [`simplex`]: circumsphere, plane and barycentric helpers (the one owner of each).
 //!
@@ -10,10 +12,12 @@
 //! triangle `abc` points to. This is VTK's convention for `VTK_TETRA`.
 
 mod bigint;
+pub mod direction;
 pub mod mesh;
 pub mod predicates;
 pub mod simplex;
 
+pub use direction::orient3d_direction;
 pub use glam::{DMat3, DVec3, Vec3};
 pub use mesh::{TetMesh, FACE_VERTICES, NO_NEIGHBOR};
 pub use predicates::{

@@ -28,9 +28,8 @@
 //!
 //! * [`View`] is a perspective eye or an orthographic direction and owns the one exact side
 //!   test ([`View::side_of`]); [`SortDirection`] picks front-to-back or back-to-front.
-//! * All geometry comes from `tetcloud-geom` (`orient3d`, `circumsphere`, `collinear`). The one
-//!   new predicate, [`exact::orient3d_direction`], lives in its own module until it moves to
-//!   geom.
+//! * All geometry comes from `tetcloud-geom` (`orient3d`, `orient3d_direction` for
+//!   orthographic views, `circumsphere`, `collinear`).
 //! * Keys are quantized monotonically to 32 bits and packed with the tet index into a `u64`,
 //!   sorted by a three-pass 11-bit LSD radix sort on two halves in parallel plus a parallel
 //!   merge ([`SortAlgorithm::Radix`]) or by `rayon`'s comparison sort
@@ -82,7 +81,6 @@ pub mod boundary;
 mod cells;
 mod check;
 mod cycle;
-pub mod exact;
 mod key;
 pub mod mpvo;
 pub mod power;

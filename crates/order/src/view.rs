@@ -9,8 +9,8 @@
 
 use tetcloud_geom::{orient3d, DVec3, Orientation};
 
-use crate::exact::orient3d_direction;
 use crate::OrderError;
+use tetcloud_geom::orient3d_direction;
 
 /// Where the viewer is.
 #[derive(Clone, Copy, Debug, PartialEq)]

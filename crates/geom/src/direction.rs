@@ -1,9 +1,6 @@
 //! Exact sign of a plane normal against a direction: the orthographic counterpart of
 //! `orient3d`.
 //!
-//! **Belongs in `tetcloud-geom`.** It lives here, in its own module with no dependency on the
-//! rest of this crate, only until the geom owner moves it next to `orient3d`.
-//!
 //! [`orient3d_direction`]`(a, b, c, d)` is the exact sign of `((b − a) × (c − a)) · d`: on which
 //! side of the oriented plane `abc` the *direction* `d` points. An orthographic eye sits at
 //! `−t·d` for `t → ∞`, so `orient3d(a, b, c, eye)` tends to `−orient3d_direction(a, b, c, d)`.
@@ -21,7 +18,7 @@
 //!    monomial as a sum of exact products, accumulated with `grow_expansion`, whose result is a
 //!    non-overlapping expansion whose largest component carries the sign.
 
-use tetcloud_geom::{DVec3, Orientation};
+use crate::{DVec3, Orientation};
 
 /// Filter constant: `8ε` with `ε = 2⁻⁵³`, rounded up.
 const DIRECTION_BOUND: f64 = 8.9e-16;
@@ -31,11 +28,11 @@ const FILTER_MAX: f64 = 1e280;
 /// Exact sign of `((b − a) × (c − a)) · d`.
 ///
 /// Positive when `d` points to the side the right-hand normal of `abc` points to, the same
-/// convention as [`tetcloud_geom::orient3d`] for the point `a + d`.
+/// convention as [`crate::orient3d`] for the point `a + d`.
 ///
 /// ```
 /// use tetcloud_geom::{DVec3, Orientation};
-/// use tetcloud_order::exact::orient3d_direction;
+/// use tetcloud_geom::orient3d_direction;
 /// let (a, b, c) = (DVec3::ZERO, DVec3::X, DVec3::Y);
 /// assert_eq!(orient3d_direction(a, b, c, DVec3::Z), Orientation::Positive);
 /// assert_eq!(orient3d_direction(a, b, c, DVec3::new(1.0, 2.0, 0.0)), Orientation::Zero);
