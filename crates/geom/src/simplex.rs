@@ -71,9 +71,65 @@ pub fn plane_through(a: DVec3, b: DVec3, c: DVec3) -> (DVec3, f64) {
     (n, n.dot(a))
 }
 
+/// Gradient of the linear function taking values `f` at the corners `p` of a tetrahedron
+/// (paper §4: one linear interpolant per cell); `None` when the tetrahedron is flat or the
+/// result is not finite.
+///
+/// ```
+/// use tetcloud_geom::{simplex::tet_gradient, DVec3};
+/// let p = [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
+/// let g = tet_gradient(p, p.map(|q| 2.0 * q.x - q.z)).unwrap();
+/// assert_eq!(g, DVec3::new(2.0, 0.0, -1.0));
+/// ```
+#[must_use]
+pub fn tet_gradient(p: [DVec3; 4], f: [f64; 4]) -> Option<DVec3> {
+    let (e1, e2, e3) = (p[1] - p[0], p[2] - p[0], p[3] - p[0]);
+    let (c23, c31, c12) = (e2.cross(e3), e3.cross(e1), e1.cross(e2));
+    let det = e1.dot(c23);
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let g = ((f[1] - f[0]) * c23 + (f[2] - f[0]) * c31 + (f[3] - f[0]) * c12) / det;
+    g.is_finite().then_some(g)
+}
+
+/// Newell's area-weighted normal of a planar (or nearly planar) polygon, computed relative to
+/// its first vertex; its length is twice the polygon's area.
+#[must_use]
+pub fn polygon_normal(p: &[DVec3]) -> DVec3 {
+    let Some(&o) = p.first() else {
+        return DVec3::ZERO;
+    };
+    let mut n = DVec3::ZERO;
+    for k in 1..p.len().saturating_sub(1) {
+        n += (p[k] - o).cross(p[k + 1] - o);
+    }
+    n
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn gradient_reproduces_linear_function() {
+        let g = DVec3::new(0.3, -1.2, 2.0);
+        let p = [
+            DVec3::new(0.1, 0.0, 0.2),
+            DVec3::X,
+            DVec3::new(0.2, 1.1, 0.0),
+            DVec3::new(0.0, 0.3, 0.9),
+        ];
+        let f = p.map(|q| 0.7 + g.dot(q));
+        assert!((tet_gradient(p, f).unwrap() - g).length() < 1e-14);
+        assert_eq!(tet_gradient([DVec3::ZERO; 4], [0.0; 4]), None);
+    }
+
+    #[test]
+    fn newell_of_square() {
+        let n = polygon_normal(&[DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y]);
+        assert!((n - DVec3::new(0.0, 0.0, 2.0)).length() < 1e-15);
+    }
 
     #[test]
     fn barycentric_reproduces_point() {

@@ -130,28 +130,8 @@ pub enum GradientError {
     },
 }
 
-/// Gradient of the linear interpolant of `f` on the tetrahedron `p`; `None` if it is flat.
-///
-/// ```
-/// use tetcloud_geom::DVec3;
-/// use tetcloud_gradient::tet_gradient;
-/// let p = [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
-/// let f = p.map(|q| 2.0 * q.x - q.y + 0.5 * q.z + 7.0);
-/// assert_eq!(tet_gradient(p, f), Some(DVec3::new(2.0, -1.0, 0.5)));
-/// assert_eq!(tet_gradient([DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::X + DVec3::Y], f), None);
-/// ```
-#[must_use]
-#[inline]
-pub fn tet_gradient(p: [DVec3; 4], f: [f64; 4]) -> Option<DVec3> {
-    let (e1, e2, e3) = (p[1] - p[0], p[2] - p[0], p[3] - p[0]);
-    let (c23, c31, c12) = (e2.cross(e3), e3.cross(e1), e1.cross(e2));
-    let det = e1.dot(c23);
-    if det == 0.0 || !det.is_finite() {
-        return None;
-    }
-    let g = ((f[1] - f[0]) * c23 + (f[2] - f[0]) * c31 + (f[3] - f[0]) * c12) / det;
-    g.is_finite().then_some(g)
-}
+/// The per-tetrahedron gradient (owned by `tetcloud-geom`, re-exported here).
+pub use tetcloud_geom::simplex::tet_gradient;
 
 fn check(mesh: &TetMesh, values: &[f64]) -> Result<(), GradientError> {
     let nv = mesh.points.len();

@@ -14,7 +14,7 @@
 
 use tetcloud_geom::{mesh::FACE_VERTICES, simplex::plane_through, DVec3, TetMesh};
 
-use crate::geom_ext::{polygon_normal, tet_gradient};
+use tetcloud_geom::simplex::{polygon_normal, tet_gradient};
 
 /// The scalar field inside one cell.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -72,7 +72,6 @@ pub mod camera;
 pub mod cells;
 pub mod composite;
 pub mod frame;
-pub mod geom_ext;
 pub mod integrate;
 pub mod output;
 pub mod raster;
