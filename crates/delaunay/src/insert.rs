@@ -48,10 +48,8 @@ pub(crate) struct Builder<'a> {
     pts: &'a [DVec3],
     pub(crate) tds: Tds,
     in_cavity: BitSet,
-    outside: BitSet,
     stack: Vec<u32>,
     cavity: Vec<u32>,
-    tested_outside: Vec<u32>,
     boundary: Vec<BoundaryFace>,
     new_cells: Vec<u32>,
     edge_table: Vec<(u64, u32)>,
@@ -91,10 +89,8 @@ impl<'a> Builder<'a> {
             pts,
             tds,
             in_cavity: BitSet::default(),
-            outside: BitSet::default(),
             stack: Vec::new(),
             cavity: Vec::new(),
-            tested_outside: Vec::new(),
             boundary: Vec::new(),
             new_cells: Vec::new(),
             edge_table: vec![(EMPTY_KEY, 0); 256],
@@ -214,15 +210,13 @@ impl<'a> Builder<'a> {
                 if self.in_cavity.contains(n) {
                     continue;
                 }
-                if !self.outside.contains(n) {
-                    if self.in_conflict(n, p) {
-                        self.in_cavity.insert(n);
-                        self.cavity.push(n);
-                        self.stack.push(n);
-                        continue;
-                    }
-                    self.outside.insert(n);
-                    self.tested_outside.push(n);
+                // A cell outside the cavity may be tested once per cavity face it touches:
+                // cheaper than remembering it (the answer is the same every time).
+                if self.in_conflict(n, p) {
+                    self.in_cavity.insert(n);
+                    self.cavity.push(n);
+                    self.stack.push(n);
+                    continue;
                 }
                 let outer_face = self.tds.back_face(n, c) as u8;
                 let mut verts = self.tds.cells[c as usize].v;
@@ -235,10 +229,6 @@ impl<'a> Builder<'a> {
                 });
             }
         }
-        for &n in &self.tested_outside {
-            self.outside.remove(n);
-        }
-        self.tested_outside.clear();
     }
 
     fn fill_cavity(&mut self) {
