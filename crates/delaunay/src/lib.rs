@@ -267,7 +267,7 @@ fn compact(
     // releasing the cells' tail keeps the peak near the construction's own.
     let mut tets = vec![[0u32; 4]; kept];
     let mut neighbors = vec![[0u32; 4]; kept];
-    const CHUNK: usize = 1 << 15;
+    const CHUNK: usize = 1 << 12;
     while !cells.is_empty() {
         let start = cells.len().saturating_sub(CHUNK);
         for (t, c) in cells.iter().enumerate().skip(start) {
