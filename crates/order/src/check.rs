@@ -106,24 +106,13 @@ pub fn check_order(
     direction: SortDirection,
 ) -> Result<(), OrderCheckError> {
     let n = mesh.tets.len();
-    let not_perm = OrderCheckError::NotAPermutation {
-        listed: cells.len(),
-        cells: n,
-    };
-    if cells.len() != n || mesh.neighbors.len() != n {
-        return Err(not_perm);
+    if mesh.neighbors.len() != n {
+        return Err(OrderCheckError::NotAPermutation {
+            listed: cells.len(),
+            cells: n,
+        });
     }
-    let mut position = vec![u32::MAX; n];
-    for (i, &c) in cells.iter().enumerate() {
-        let i = match direction {
-            SortDirection::FrontToBack => i,
-            SortDirection::BackToFront => n - 1 - i,
-        };
-        match position.get_mut(c as usize) {
-            Some(p) if *p == u32::MAX => *p = i as u32,
-            _ => return Err(not_perm),
-        }
-    }
+    let position = front_to_back_positions(cells, n, direction)?;
     let point = |v: u32| -> DVec3 { mesh.points[v as usize] };
     (0..n).into_par_iter().try_for_each(|t| {
         for (i, &nb) in mesh.neighbors[t].iter().enumerate() {
@@ -143,4 +132,32 @@ pub fn check_order(
         }
         Ok(())
     })
+}
+
+/// Each cell's position in front-to-back order, checking that `cells` lists each of the `n`
+/// cells exactly once.
+pub(crate) fn front_to_back_positions(
+    cells: &[u32],
+    n: usize,
+    direction: SortDirection,
+) -> Result<Vec<u32>, OrderCheckError> {
+    let not_perm = OrderCheckError::NotAPermutation {
+        listed: cells.len(),
+        cells: n,
+    };
+    if cells.len() != n {
+        return Err(not_perm);
+    }
+    let mut position = vec![u32::MAX; n];
+    for (i, &c) in cells.iter().enumerate() {
+        let i = match direction {
+            SortDirection::FrontToBack => i,
+            SortDirection::BackToFront => n - 1 - i,
+        };
+        match position.get_mut(c as usize) {
+            Some(p) if *p == u32::MAX => *p = i as u32,
+            _ => return Err(not_perm),
+        }
+    }
+    Ok(position)
 }

@@ -292,24 +292,7 @@ pub fn check_cell_order(
     direction: SortDirection,
 ) -> Result<(), crate::OrderCheckError> {
     let n = mesh.num_cells();
-    let not_perm = crate::OrderCheckError::NotAPermutation {
-        listed: cells.len(),
-        cells: n,
-    };
-    if cells.len() != n {
-        return Err(not_perm);
-    }
-    let mut position = vec![u32::MAX; n];
-    for (i, &c) in cells.iter().enumerate() {
-        let i = match direction {
-            SortDirection::FrontToBack => i,
-            SortDirection::BackToFront => n - 1 - i,
-        };
-        match position.get_mut(c as usize) {
-            Some(p) if *p == u32::MAX => *p = i as u32,
-            _ => return Err(not_perm),
-        }
-    }
+    let position = crate::check::front_to_back_positions(cells, n, direction)?;
     (0..mesh.num_faces()).into_par_iter().try_for_each(|f| {
         let [o, nb] = mesh.face_cells(f);
         if nb == NO_CELL {
