@@ -10,10 +10,13 @@ use tetcloud_delaunay::{
 };
 use tetcloud_geom::{insphere, DVec3, SphereSide};
 
+/// Seeded and CI-sized by default; `TETCLOUD_SOAK_CASES=N` and `TETCLOUD_SOAK_SEED=S` run a
+/// longer soak with another seed.
 fn config(cases: u32) -> Config {
+    let env = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<u64>().ok());
     Config {
-        cases,
-        rng_seed: RngSeed::Fixed(0x7e7c_10d0),
+        cases: env("TETCLOUD_SOAK_CASES").map_or(cases, |n| n as u32),
+        rng_seed: RngSeed::Fixed(env("TETCLOUD_SOAK_SEED").unwrap_or(0x7e7c_10d0)),
         failure_persistence: None,
         ..Config::default()
     }
