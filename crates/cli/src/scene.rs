@@ -1,7 +1,7 @@
 //! Scene files (TOML, DESIGN.md "Scene file and CLI") and the defaults used without one.
 //!
 //! Parsing is two steps: `serde` + `toml` read the file into plain structs that refuse unknown
-//! keys (so a typo is an error naming the key, with line and column), then [`Scene::resolve`]
+//! keys (so a typo is an error naming the key, with line and column), then [`SceneFile::resolve`]
 //! checks the values and turns strings into the renderer's enums, with errors naming the key
 //! and what was expected. Missing sections fall back to defaults computed from the data:
 //! a camera framing the bounding box and a transfer function built from the value

@@ -20,7 +20,7 @@
 //!
 //! For every interior face between cells `A` and `B`: if the eye is strictly on `A`'s side of
 //! the face's plane, by exact `orient3d` (for orthographic views, by the exact sign of the
-//! direction against the face normal, [`exact`]), then `A` precedes `B` front to back. Faces
+//! direction against the face normal, `tetcloud_geom::orient3d_direction`), then `A` precedes `B` front to back. Faces
 //! whose plane contains the eye impose nothing. [`check_order`] and [`check_cell_order`] verify
 //! exactly this, with the same predicates; every test uses them.
 //!
