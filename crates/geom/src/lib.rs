@@ -5,6 +5,7 @@
 //! * [`direction`]: exact `orient3d_direction`, the sign of a plane normal against a
 //!   direction (orthographic views), with its own small expansion arithmetic.
 //! * [`mesh`]: [`TetMesh`], the one tetrahedral mesh type used from triangulation to rendering.
+//! * [`lattice`]: structured grids as Kuhn (6) or 5-tetrahedra-per-cube meshes.
 //! * [`simplex`]: circumsphere, plane and barycentric helpers (the one owner of each).
 //!
 //! Orientation convention: a tetrahedron `(a, b, c, d)` is *positive* when
@@ -13,6 +14,7 @@
 
 mod bigint;
 pub mod direction;
+pub mod lattice;
 pub mod mesh;
 pub mod predicates;
 pub mod simplex;

@@ -6,48 +6,12 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use tetcloud_geom::{DVec3, TetMesh, NO_NEIGHBOR};
+use tetcloud_geom::{DVec3, TetMesh};
 use tetcloud_gradient::{tet_gradients, vertex_gradients, Estimator};
 
 fn lattice(n: usize) -> TetMesh {
-    let mut points = Vec::new();
-    for k in 0..=n {
-        for j in 0..=n {
-            for i in 0..=n {
-                points.push(DVec3::new(i as f64, j as f64, k as f64) / n as f64 * 3.2 - 1.6);
-            }
-        }
-    }
-    let v = |c: [usize; 3]| (c[0] + (n + 1) * (c[1] + (n + 1) * c[2])) as u32;
-    let mut tets = Vec::new();
-    for k in 0..n {
-        for j in 0..n {
-            for i in 0..n {
-                for p in [
-                    [0, 1, 2],
-                    [0, 2, 1],
-                    [1, 0, 2],
-                    [1, 2, 0],
-                    [2, 0, 1],
-                    [2, 1, 0],
-                ] {
-                    let mut c = [i, j, k];
-                    let mut t = [v(c); 4];
-                    for (s, &a) in p.iter().enumerate() {
-                        c[a] += 1;
-                        t[s + 1] = v(c);
-                    }
-                    tets.push(t);
-                }
-            }
-        }
-    }
-    let neighbors = vec![[NO_NEIGHBOR; 4]; tets.len()];
-    TetMesh {
-        points,
-        tets,
-        neighbors,
-    }
+    let h = 3.2 / n as f64;
+    tetcloud_geom::lattice::kuhn_lattice([n; 3], DVec3::splat(h), DVec3::splat(-1.6))
 }
 
 fn bench(c: &mut Criterion) {

@@ -5,7 +5,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use tetcloud_geom::{orient3d, DVec3, Orientation, TetMesh, NO_NEIGHBOR};
+use tetcloud_geom::{DVec3, TetMesh, NO_NEIGHBOR};
 use tetcloud_gradient::{
     normal_from_gradient, tet_gradients, vertex_gradients, vertex_normals, Estimator, GradientError,
 };
@@ -16,51 +16,10 @@ const ESTIMATORS: [Estimator; 3] = [
     Estimator::LeastSquares,
 ];
 
-/// Kuhn lattice over `[lo, hi]` with `n` cubes per axis (no adjacency: gradients need none).
+/// Kuhn lattice over `[lo, hi]` with `n` cubes per axis.
 fn kuhn(lo: DVec3, hi: DVec3, n: [usize; 3]) -> TetMesh {
     let h = (hi - lo) / DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
-    let mut points = Vec::new();
-    for k in 0..=n[2] {
-        for j in 0..=n[1] {
-            for i in 0..=n[0] {
-                points.push(lo + DVec3::new(i as f64, j as f64, k as f64) * h);
-            }
-        }
-    }
-    let v = |c: [usize; 3]| (c[0] + (n[0] + 1) * (c[1] + (n[1] + 1) * c[2])) as u32;
-    let mut tets = Vec::new();
-    for k in 0..n[2] {
-        for j in 0..n[1] {
-            for i in 0..n[0] {
-                for p in [
-                    [0, 1, 2],
-                    [0, 2, 1],
-                    [1, 0, 2],
-                    [1, 2, 0],
-                    [2, 0, 1],
-                    [2, 1, 0],
-                ] {
-                    let mut c = [i, j, k];
-                    let mut t = [v(c); 4];
-                    for (s, &a) in p.iter().enumerate() {
-                        c[a] += 1;
-                        t[s + 1] = v(c);
-                    }
-                    let q = t.map(|x| points[x as usize]);
-                    if orient3d(q[0], q[1], q[2], q[3]) == Orientation::Negative {
-                        t.swap(2, 3);
-                    }
-                    tets.push(t);
-                }
-            }
-        }
-    }
-    let neighbors = vec![[NO_NEIGHBOR; 4]; tets.len()];
-    TetMesh {
-        points,
-        tets,
-        neighbors,
-    }
+    tetcloud_geom::lattice::kuhn_lattice(n, h, lo)
 }
 
 fn random_points(seed: u64, n: usize, scale: f64, offset: DVec3) -> Vec<DVec3> {

@@ -3,40 +3,13 @@
 //! power distances.
 #![allow(dead_code, missing_docs)]
 
-use std::collections::HashMap;
-
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tetcloud_geom::{insphere, orient3d, DVec3, Orientation, SphereSide, TetMesh, NO_NEIGHBOR};
 
 /// Fills `neighbors` by matching faces; tets must already be positive.
 pub fn with_adjacency(points: Vec<DVec3>, tets: Vec<[u32; 4]>) -> TetMesh {
-    let mut faces: HashMap<[u32; 3], (u32, usize)> = HashMap::with_capacity(tets.len() * 2);
-    let mut neighbors = vec![[NO_NEIGHBOR; 4]; tets.len()];
-    for (t, tet) in tets.iter().enumerate() {
-        for i in 0..4 {
-            let mut key = [0u32; 3];
-            let mut k = 0;
-            for (j, &v) in tet.iter().enumerate() {
-                if j != i {
-                    key[k] = v;
-                    k += 1;
-                }
-            }
-            key.sort_unstable();
-            if let Some((u, fi)) = faces.remove(&key) {
-                neighbors[t][i] = u;
-                neighbors[u as usize][fi] = t as u32;
-            } else {
-                faces.insert(key, (t as u32, i));
-            }
-        }
-    }
-    TetMesh {
-        points,
-        tets,
-        neighbors,
-    }
+    TetMesh::from_tets(points, tets)
 }
 
 /// Makes `tet` positively oriented by swapping two vertices if needed.
@@ -48,87 +21,15 @@ pub fn positive(points: &[DVec3], mut tet: [u32; 4]) -> [u32; 4] {
     tet
 }
 
-fn lattice_points(n: [usize; 3], spacing: DVec3, origin: DVec3) -> Vec<DVec3> {
-    let mut pts = Vec::with_capacity((n[0] + 1) * (n[1] + 1) * (n[2] + 1));
-    for k in 0..=n[2] {
-        for j in 0..=n[1] {
-            for i in 0..=n[0] {
-                pts.push(origin + DVec3::new(i as f64, j as f64, k as f64) * spacing);
-            }
-        }
-    }
-    pts
-}
-
 /// `n` cubes per axis, each split into the 6 Kuhn tets around its main diagonal. Delaunay
 /// (every cube's corners are cospherical) and massively tied.
 pub fn kuhn_lattice(n: [usize; 3], spacing: DVec3, origin: DVec3) -> TetMesh {
-    let pts = lattice_points(n, spacing, origin);
-    let v = |i: usize, j: usize, k: usize| (i + (n[0] + 1) * (j + (n[1] + 1) * k)) as u32;
-    let perms = [
-        [0, 1, 2],
-        [0, 2, 1],
-        [1, 0, 2],
-        [1, 2, 0],
-        [2, 0, 1],
-        [2, 1, 0],
-    ];
-    let mut tets = Vec::with_capacity(6 * n[0] * n[1] * n[2]);
-    for k in 0..n[2] {
-        for j in 0..n[1] {
-            for i in 0..n[0] {
-                for p in perms {
-                    let mut c = [i, j, k];
-                    let mut tet = [v(c[0], c[1], c[2]); 4];
-                    for (s, &axis) in p.iter().enumerate() {
-                        c[axis] += 1;
-                        tet[s + 1] = v(c[0], c[1], c[2]);
-                    }
-                    tets.push(positive(&pts, tet));
-                }
-            }
-        }
-    }
-    with_adjacency(pts, tets)
+    tetcloud_geom::lattice::kuhn_lattice(n, spacing, origin)
 }
 
-/// `n` cubes per axis, each split into 5 tets: the central tet on the corners of even global
-/// parity, and one corner tet at each odd corner. Delaunay too.
+/// `n` cubes per axis, each split into 5 tets. Delaunay too.
 pub fn five_tet_lattice(n: [usize; 3], spacing: DVec3, origin: DVec3) -> TetMesh {
-    let pts = lattice_points(n, spacing, origin);
-    let v = |c: [usize; 3]| (c[0] + (n[0] + 1) * (c[1] + (n[1] + 1) * c[2])) as u32;
-    let mut tets = Vec::with_capacity(5 * n[0] * n[1] * n[2]);
-    for k in 0..n[2] {
-        for j in 0..n[1] {
-            for i in 0..n[0] {
-                let corners: Vec<[usize; 3]> = (0..8)
-                    .map(|b| [i + (b & 1), j + ((b >> 1) & 1), k + ((b >> 2) & 1)])
-                    .collect();
-                let even: Vec<[usize; 3]> = corners
-                    .iter()
-                    .copied()
-                    .filter(|c| (c[0] + c[1] + c[2]) % 2 == 0)
-                    .collect();
-                tets.push(positive(
-                    &pts,
-                    [v(even[0]), v(even[1]), v(even[2]), v(even[3])],
-                ));
-                for o in corners.iter().filter(|c| (c[0] + c[1] + c[2]) % 2 == 1) {
-                    let mut tet = [v(*o); 4];
-                    let mut s = 1;
-                    for e in &even {
-                        let d: usize = (0..3).map(|a| e[a].abs_diff(o[a])).sum();
-                        if d == 1 {
-                            tet[s] = v(*e);
-                            s += 1;
-                        }
-                    }
-                    tets.push(positive(&pts, tet));
-                }
-            }
-        }
-    }
-    with_adjacency(pts, tets)
+    tetcloud_geom::lattice::five_tet_lattice(n, spacing, origin)
 }
 
 /// Delaunay tetrahedralization by brute force: every 4-subset that is not flat and whose
