@@ -16,7 +16,7 @@
 //! through `a, b, c` and a point moving off to infinity, and no flat tetrahedron is made.
 
 use tetcloud_geom::DVec3;
-use tetcloud_geom::{insphere, orient3d, Orientation, SphereSide};
+use tetcloud_geom::{orient3d, InsphereFilter, Orientation, SphereSide};
 
 use crate::sort::SplitMix64;
 use crate::tds::{BitSet, Cell, Tds, INFINITE};
@@ -47,6 +47,8 @@ const EMPTY_KEY: u64 = u64::MAX;
 pub(crate) struct Builder<'a> {
     pts: &'a [DVec3],
     pub(crate) tds: Tds,
+    /// Static `insphere` filter for the points' bounding box.
+    filter: InsphereFilter,
     in_cavity: BitSet,
     stack: Vec<u32>,
     cavity: Vec<u32>,
@@ -61,7 +63,7 @@ pub(crate) struct Builder<'a> {
 impl<'a> Builder<'a> {
     /// Starts from the non-flat tetrahedron of vertices 0..4 and its four infinite
     /// neighbours. The caller guarantees that vertices 0..4 are not coplanar.
-    pub(crate) fn new(pts: &'a [DVec3], expected_cells: usize) -> Self {
+    pub(crate) fn new(pts: &'a [DVec3], extent: f64, expected_cells: usize) -> Self {
         let mut first = [0u32, 1, 2, 3];
         if orient3d(pts[0], pts[1], pts[2], pts[3]) == Orientation::Negative {
             first.swap(0, 1);
@@ -88,6 +90,7 @@ impl<'a> Builder<'a> {
         Builder {
             pts,
             tds,
+            filter: InsphereFilter::for_extent(extent),
             in_cavity: BitSet::default(),
             stack: Vec::new(),
             cavity: Vec::new(),
@@ -184,7 +187,7 @@ impl<'a> Builder<'a> {
     fn finite_conflict(&self, t: u32, p: DVec3) -> bool {
         let tv = self.tds.cells[t as usize].v;
         let q = tv.map(|w| self.point(w));
-        match insphere(q[0], q[1], q[2], q[3], p) {
+        match self.filter.insphere(q[0], q[1], q[2], q[3], p) {
             SphereSide::Inside => true,
             SphereSide::Outside => false,
             // Simulation of Simplicity with insertion order as rank: the point being inserted

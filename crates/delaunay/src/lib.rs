@@ -165,14 +165,17 @@ pub fn triangulate_with_progress(
     {
         return Err(DelaunayError::OutOfRange { index, value });
     }
-    if n > 0 {
-        let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), &p| {
-            (lo.min(p), hi.max(p))
-        });
-        let extent = (hi - lo).max_element();
-        if extent > 0.0 && extent < MIN_EXTENT {
-            return Err(DelaunayError::TooSmall { extent });
+    let extent = match points.first() {
+        Some(&first) => {
+            let (lo, hi) = points
+                .iter()
+                .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+            (hi - lo).max_element()
         }
+        None => 0.0,
+    };
+    if extent > 0.0 && extent < MIN_EXTENT {
+        return Err(DelaunayError::TooSmall { extent });
     }
     if n < 4 {
         return Err(DelaunayError::TooFewPoints { distinct: n });
@@ -187,7 +190,7 @@ pub fn triangulate_with_progress(
     let t1 = Instant::now();
     // About 6.75 tetrahedra per point for uniform data, plus the hull's infinite cells; the
     // reserve is virtual memory until used.
-    let mut builder = insert::Builder::new(&sorted, n * 7 + 64);
+    let mut builder = insert::Builder::new(&sorted, extent, n * 7 + 64);
     let mut dup_of: Vec<(u32, u32)> = Vec::new();
     for v in 4..n as u32 {
         if let Some(w) = builder.insert(v) {

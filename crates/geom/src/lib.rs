@@ -23,5 +23,6 @@ pub use direction::orient3d_direction;
 pub use glam::{DMat3, DVec3, Vec3};
 pub use mesh::{TetMesh, FACE_VERTICES, NO_NEIGHBOR};
 pub use predicates::{
-    collinear, insphere, insphere_sos, orient3d, resolve_cospherical, Orientation, SphereSide,
+    collinear, insphere, insphere_sos, orient3d, resolve_cospherical, InsphereFilter, Orientation,
+    SphereSide,
 };

@@ -119,6 +119,20 @@ fn orient3d_raw(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
 /// tetrahedron that is positive in *robust's* convention (negative in ours).
 #[inline]
 fn insphere_raw(a: DVec3, b: DVec3, c: DVec3, d: DVec3, e: DVec3) -> f64 {
+    insphere_raw_bounded(a, b, c, d, e, f64::INFINITY)
+}
+
+/// [`insphere_raw`] with a precomputed static error bound tried first (see
+/// [`InsphereFilter`]); `f64::INFINITY` disables it.
+#[inline]
+fn insphere_raw_bounded(
+    a: DVec3,
+    b: DVec3,
+    c: DVec3,
+    d: DVec3,
+    e: DVec3,
+    static_bound: f64,
+) -> f64 {
     let ae = a - e;
     let be = b - e;
     let ce = c - e;
@@ -138,6 +152,9 @@ fn insphere_raw(a: DVec3, b: DVec3, c: DVec3, d: DVec3, e: DVec3) -> f64 {
     let clift = ce.length_squared();
     let dlift = de.length_squared();
     let det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+    if det > static_bound || det < -static_bound {
+        return det;
+    }
     let m = ae.abs().max(be.abs()).max(ce.abs()).max(de.abs());
     let scale = m.x * m.y * m.z * m.length_squared();
     if scale > FILTER_MIN && scale < FILTER_MAX {
@@ -286,6 +303,39 @@ fn insphere_small_int(diffs: [DVec3; 4], p: [DVec3; 4], e: DVec3) -> Option<f64>
     Some(sign_f64(det))
 }
 
+/// A fully static filter for many `insphere` calls on points inside one box (Meyer & Pion's
+/// static stage): every coordinate difference is at most the box's largest side `E`, so
+/// `8.6e-14 · 3E⁵` bounds the rounding error of every determinant, and a determinant above it
+/// is decided without computing a per-call bound. Anything else goes through the full
+/// [`insphere`] chain, so the answer is always exact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InsphereFilter {
+    bound: f64,
+}
+
+impl InsphereFilter {
+    /// The filter for points whose bounding box has largest side `extent`. Outside the range
+    /// where the bound is representable it never decides (every call takes the full chain).
+    #[must_use]
+    pub fn for_extent(extent: f64) -> Self {
+        let scale = 3.0 * extent.powi(5);
+        let bound = if scale.is_finite() && scale > FILTER_MIN && scale < FILTER_MAX {
+            // 1% over the bound covers the rounding in computing it.
+            INSPHERE_STATIC_BOUND * scale * 1.01
+        } else {
+            f64::INFINITY
+        };
+        InsphereFilter { bound }
+    }
+
+    /// [`insphere`] for points inside the box this filter was made for.
+    #[must_use]
+    #[inline]
+    pub fn insphere(&self, a: DVec3, b: DVec3, c: DVec3, d: DVec3, e: DVec3) -> SphereSide {
+        side_of(insphere_raw_bounded(a, b, c, d, e, self.bound))
+    }
+}
+
 /// Exact orientation of `d` relative to the oriented plane through `a`, `b`, `c`.
 ///
 /// ```
@@ -316,8 +366,13 @@ pub fn orient3d(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> Orientation {
 #[must_use]
 #[inline]
 pub fn insphere(a: DVec3, b: DVec3, c: DVec3, d: DVec3, e: DVec3) -> SphereSide {
-    // robust: positive = inside for *its* positive orientation, which is our negative one.
-    let det = insphere_raw(a, b, c, d, e);
+    side_of(insphere_raw(a, b, c, d, e))
+}
+
+/// robust's insphere sign for our positive orientation: the raw determinant is negative
+/// inside.
+#[inline]
+fn side_of(det: f64) -> SphereSide {
     if det < 0.0 {
         SphereSide::Inside
     } else if det > 0.0 {

@@ -171,6 +171,43 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
+
+    /// The static box filter answers exactly like the full chain, on near-degenerate and
+    /// exactly degenerate points (small integers plus tiny noise, or none), at any scale.
+    #[test]
+    fn static_box_filter_agrees_with_insphere(
+        p in [small_point(3), small_point(3), small_point(3), small_point(3), small_point(3)],
+        noise in proptest::collection::vec(prop_oneof![Just(0.0), -1e-13f64..1e-13], 15),
+        exp in -20i32..20,
+    ) {
+        let p = positive(p);
+        prop_assume!(exact_orient([p[0], p[1], p[2], p[3]]) != 0);
+        let s = 2f64.powi(exp * 5);
+        let v: Vec<DVec3> = (0..5).map(|i| (to_vec(p[i], 1.0, 0.0)
+            + DVec3::new(noise[3 * i], noise[3 * i + 1], noise[3 * i + 2])) * s).collect();
+        let (lo, hi) = v.iter().fold((v[0], v[0]), |(lo, hi), &q| (lo.min(q), hi.max(q)));
+        let filter = InsphereFilter::for_extent((hi - lo).max_element());
+        prop_assert_eq!(filter.insphere(v[0], v[1], v[2], v[3], v[4]), insphere(v[0], v[1], v[2], v[3], v[4]));
+    }
+}
+
+#[test]
+fn static_box_filter_never_decides_out_of_range() {
+    let t = [
+        DVec3::ZERO,
+        DVec3::X,
+        DVec3::Y,
+        DVec3::Z,
+        DVec3::splat(0.25),
+    ];
+    for extent in [0.0, 1e-80, 1e80, f64::INFINITY, f64::NAN] {
+        let f = InsphereFilter::for_extent(extent);
+        assert_eq!(f.insphere(t[0], t[1], t[2], t[3], t[4]), SphereSide::Inside);
+    }
+}
+
 #[test]
 fn shift_by_1e6_keeps_lattice_degeneracy_exact() {
     // Eight cube corners translated far away stay exactly cospherical.
