@@ -9,6 +9,7 @@ use tetcloud_geom::{DVec3, TetMesh, NO_NEIGHBOR};
 use tetcloud_gradient::{
     normal_from_gradient, tet_gradients, vertex_gradients, vertex_normals, Estimator, GradientError,
 };
+use tetcloud_testkit::random_points;
 
 const ESTIMATORS: [Estimator; 3] = [
     Estimator::Average,
@@ -20,20 +21,6 @@ const ESTIMATORS: [Estimator; 3] = [
 fn kuhn(lo: DVec3, hi: DVec3, n: [usize; 3]) -> TetMesh {
     let h = (hi - lo) / DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
     tetcloud_geom::lattice::kuhn_lattice(n, h, lo)
-}
-
-fn random_points(seed: u64, n: usize, scale: f64, offset: DVec3) -> Vec<DVec3> {
-    let mut r = ChaCha8Rng::seed_from_u64(seed);
-    (0..n)
-        .map(|_| {
-            offset
-                + DVec3::new(
-                    r.gen_range(-1.0..1.0),
-                    r.gen_range(-1.0..1.0),
-                    r.gen_range(-1.0..1.0),
-                ) * scale
-        })
-        .collect()
 }
 
 fn delaunay(points: Vec<DVec3>) -> TetMesh {

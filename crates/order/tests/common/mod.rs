@@ -1,9 +1,9 @@
 //! Mesh generators shared by the tests and benches: lattices (Kuhn and 5-tet splits), brute
 //! force Delaunay of small point sets, adjacency from tets, and an exact rational oracle for
 //! power distances.
-#![allow(dead_code, missing_docs)]
+#![allow(dead_code, missing_docs, unused_imports)] // each test binary uses a subset
 
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use tetcloud_geom::{insphere, orient3d, DVec3, Orientation, SphereSide, TetMesh, NO_NEIGHBOR};
 
@@ -77,55 +77,7 @@ pub fn brute_delaunay(points: Vec<DVec3>) -> Option<TetMesh> {
     Some(mesh)
 }
 
-pub fn rng(seed: u64) -> ChaCha8Rng {
-    ChaCha8Rng::seed_from_u64(seed)
-}
-
-pub fn random_points(seed: u64, n: usize, scale: f64, offset: DVec3) -> Vec<DVec3> {
-    let mut r = rng(seed);
-    (0..n)
-        .map(|_| {
-            offset
-                + DVec3::new(
-                    r.gen_range(-1.0..1.0),
-                    r.gen_range(-1.0..1.0),
-                    r.gen_range(-1.0..1.0),
-                ) * scale
-        })
-        .collect()
-}
-
-/// Points on the unit sphere (scaled): every tet is a near-sliver at the hull.
-pub fn sphere_points(seed: u64, n: usize, radius: f64) -> Vec<DVec3> {
-    let mut r = rng(seed);
-    (0..n)
-        .map(|_| loop {
-            let p = DVec3::new(
-                r.gen_range(-1.0..1.0),
-                r.gen_range(-1.0..1.0),
-                r.gen_range(-1.0..1.0),
-            );
-            let l = p.length();
-            if l > 0.1 && l < 1.0 {
-                break p / l * radius;
-            }
-        })
-        .collect()
-}
-
-/// A thin slab: z is tiny compared with x and y.
-pub fn slab_points(seed: u64, n: usize, thickness: f64) -> Vec<DVec3> {
-    let mut r = rng(seed);
-    (0..n)
-        .map(|_| {
-            DVec3::new(
-                r.gen_range(-1.0..1.0),
-                r.gen_range(-1.0..1.0),
-                r.gen_range(-thickness..thickness),
-            )
-        })
-        .collect()
-}
+pub use tetcloud_testkit::{random_points, rng, slab_points, sphere_points};
 
 /// Interior faces `(tet, local face, neighbour)` with `tet < neighbour`.
 pub fn interior_faces(mesh: &TetMesh) -> Vec<(usize, usize, usize)> {
