@@ -60,11 +60,18 @@ fn main() {
     let tri = tetcloud_delaunay::triangulate(pts).unwrap();
     let mesh = tri.mesh;
     let values: Vec<f64> = mesh.points.iter().map(|&p| torus(p)).collect();
-    let order = PowerSort::new(&mesh)
-        .unwrap()
-        .order(&View::perspective(eye).unwrap(), SortDirection::FrontToBack)
-        .unwrap()
-        .cells;
+    let sorter = PowerSort::new(&mesh).unwrap();
+    let view = View::perspective(eye).unwrap();
+    let (mut best_order, mut sorted) = (f64::INFINITY, None);
+    for _ in 0..runs.max(1) {
+        let t = Instant::now();
+        let o = sorter.order(&view, SortDirection::FrontToBack).unwrap();
+        best_order = best_order.min(t.elapsed().as_secs_f64());
+        sorted = Some(o);
+    }
+    let sorted = sorted.unwrap();
+    println!("order: min {:.2} ms; {:?}", best_order * 1e3, sorted.stats);
+    let order = sorted.cells;
     let cam = Camera::new(
         eye,
         DVec3::ZERO,

@@ -18,6 +18,7 @@
 //! telescoping lengths now sum before the exponential).
 
 use crate::integrate::{expm1_nonpositive, BandKernel, Segment};
+use crate::runs::LANES;
 
 /// The order in which cells are composited.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -52,17 +53,69 @@ pub(crate) struct TileBuffer {
 }
 
 /// No pending run.
-const NONE: u32 = u32::MAX;
+pub(crate) const NONE: u32 = u32::MAX;
+
+/// The pending runs of a [`TileBuffer`]: band (or [`NONE`]), summed depth and termination
+/// limit per pixel, with [`LANES`] padding entries.
+pub(crate) struct RunsMut<'a> {
+    pub band: &'a [u32],
+    pub depth: &'a mut [f64],
+    pub limit: &'a [f64],
+}
 
 impl TileBuffer {
     pub fn new(n: usize) -> Self {
-        Self {
-            color: vec![[0.0; 3]; n],
-            trans: vec![[1.0; 3]; n],
-            live: n,
-            run_band: vec![NONE; n],
-            run_depth: vec![0.0; n],
-            run_limit: vec![0.0; n],
+        let mut buf = Self {
+            color: Vec::new(),
+            trans: Vec::new(),
+            live: 0,
+            run_band: Vec::new(),
+            run_depth: Vec::new(),
+            run_limit: Vec::new(),
+        };
+        buf.reset(n);
+        buf
+    }
+
+    /// Empties the buffer for a tile of `n` pixels, keeping the allocations.
+    pub fn reset(&mut self, n: usize) {
+        self.color.clear();
+        self.color.resize(n, [0.0; 3]);
+        self.trans.clear();
+        self.trans.resize(n, [1.0; 3]);
+        self.live = n;
+        // Padded so that the fused kernel can load a whole group of lanes at the end.
+        self.run_band.clear();
+        self.run_band.resize(n + LANES, NONE);
+        self.run_depth.clear();
+        self.run_depth.resize(n + LANES, 0.0);
+        self.run_limit.clear();
+        self.run_limit.resize(n + LANES, 0.0);
+    }
+
+    /// Starts an empty run of `band` at every pixel (front to back, before any cell), with
+    /// the limit [`TileBuffer::add_depth`] would give it. An empty run composites to exactly
+    /// nothing, so this only saves the fused kernel ([`crate::runs`]) from starting runs.
+    pub fn start_runs(&mut self, band: u32, threshold: f64) {
+        let n = self.color.len();
+        let limit = if threshold > 0.0 {
+            (1.0 / threshold).ln()
+        } else {
+            f64::INFINITY
+        };
+        self.run_band[..n].fill(band);
+        self.run_depth[..n].fill(0.0);
+        self.run_limit[..n].fill(limit);
+    }
+
+    /// The pending runs, for the fused kernel ([`crate::runs`]); each array has
+    /// [`LANES`] padding entries after the tile's pixels.
+    #[inline]
+    pub fn runs_mut(&mut self) -> RunsMut<'_> {
+        RunsMut {
+            band: &self.run_band,
+            depth: &mut self.run_depth,
+            limit: &self.run_limit,
         }
     }
 
@@ -122,6 +175,9 @@ impl TileBuffer {
         let Some(kern) = &kernels[b as usize] else {
             return;
         };
+        if self.run_depth[p] == 0.0 {
+            return; // composites to exactly nothing (e.g. the runs of start_runs)
+        }
         let em1 = expm1_nonpositive(-self.run_depth[p]);
         let k = -em1 * kern.inv_sigma();
         let color = kern.color();
@@ -134,7 +190,7 @@ impl TileBuffer {
 
     /// Composites every pending run.
     pub fn flush_all(&mut self, kernels: &[Option<BandKernel>]) {
-        for p in 0..self.run_band.len() {
+        for p in 0..self.color.len() {
             self.flush(p, kernels);
         }
     }

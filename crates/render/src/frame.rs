@@ -19,11 +19,12 @@ use crate::camera::Camera;
 use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
 use crate::integrate::{integrate_band, integrate_segment_with, BandKernel};
-use crate::output::Image;
+use crate::output::{Image, TileRow};
 use crate::raster::{
     scan_cell, screen_bounds, CellSetup, Fragments, PixelRect, SetupError, TileScan, View,
     MAX_FACES,
 };
+use crate::runs::scan_tet_runs;
 use crate::slicing::for_each_piece;
 use crate::transfer::{ColorMode, TransferFunction};
 
@@ -256,37 +257,34 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
         .collect();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = bins.len();
-    let results: Vec<(TileBuffer, u64)> = bins
-        .par_iter()
+    let mut image = Image::zeroed(width, height);
+    let tiles = image.tiles_mut(ts);
+    let npix = (ts * ts) as usize;
+    stats.fragments = tiles
+        .into_par_iter()
+        .zip(bins.par_iter())
         .enumerate()
-        .map(|(t, cells)| {
-            let t = t as u32;
-            let rect = PixelRect {
-                x0: (t % tx) * ts,
-                y0: (t / tx) * ts,
-                x1: ((t % tx + 1) * ts).min(width),
-                y1: ((t / tx + 1) * ts).min(height),
-            };
-            let out = render_tile(mesh, values, cells, &view, tf, &kernels, options, rect);
-            if let Some(p) = progress {
-                let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                p.tiles_done(d, total);
-            }
-            out
-        })
-        .collect();
-
-    let mut image = Image::new(width, height);
-    for (t, (buf, frags)) in results.into_iter().enumerate() {
-        stats.fragments += frags;
-        let t = t as u32;
-        let (x0, y0) = ((t % tx) * ts, (t / tx) * ts);
-        let w = (ts).min(width - x0);
-        for (k, (c, tr)) in buf.color.iter().zip(&buf.trans).enumerate() {
-            let (x, y) = (x0 + k as u32 % w, y0 + k as u32 / w);
-            image.set(x, y, *c, *tr);
-        }
-    }
+        .map_init(
+            || TileScratch::new(&view, npix),
+            |scratch, (t, (mut rows, cells))| {
+                let t = t as u32;
+                let rect = PixelRect {
+                    x0: (t % tx) * ts,
+                    y0: (t / tx) * ts,
+                    x1: ((t % tx + 1) * ts).min(width),
+                    y1: ((t / tx + 1) * ts).min(height),
+                };
+                let frags = render_tile(
+                    mesh, values, cells, &view, tf, &kernels, options, rect, scratch, &mut rows,
+                );
+                if let Some(p) = progress {
+                    let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                    p.tiles_done(d, total);
+                }
+                frags
+            },
+        )
+        .sum();
     stats.tiles_seconds = tiles_start.elapsed().as_secs_f64();
     Ok(Rendered { image, stats })
 }
@@ -357,13 +355,23 @@ fn render_tile<M: ConvexCells + ?Sized>(
     kernels: &[Option<BandKernel>],
     options: &RenderOptions,
     tile: PixelRect,
-) -> (TileBuffer, u64) {
-    let mut scan = TileScan::new(view, tile);
+    scratch: &mut TileScratch,
+    out: &mut [TileRow<'_>],
+) -> u64 {
+    let TileScratch {
+        scan,
+        buf,
+        frags,
+        depths: scratch,
+        setup,
+    } = scratch;
+    scan.reset(view, tile);
     let npix = scan.num_pixels();
-    let mut buf = TileBuffer::new(npix);
-    let mut frags = Fragments::new(npix);
-    let mut scratch = vec![0.0f64; npix];
-    let mut setup = CellSetup::default();
+    buf.reset(npix);
+    frags.reserve(npix);
+    if scratch.len() < npix {
+        scratch.resize(npix, 0.0);
+    }
     // Depth runs (see TileBuffer): front to back with constant band colours.
     let accumulate =
         options.compositing == Compositing::FrontToBack && tf.mode() == ColorMode::Constant;
@@ -372,6 +380,16 @@ fn render_tile<M: ConvexCells + ?Sized>(
         Compositing::FrontToBack => options.termination,
         Compositing::BackToFront => 0.0,
     };
+    // The fused kernel (crate::runs) takes whole cells inside one grey band.
+    #[cfg(not(test))]
+    let fused = accumulate;
+    #[cfg(test)]
+    let fused = accumulate && !FUSED_OFF.load(std::sync::atomic::Ordering::Relaxed);
+    if accumulate {
+        if let Some(b) = kernels.iter().position(Option::is_some) {
+            buf.start_runs(b as u32, thr);
+        }
+    }
     let mut total = 0u64;
     let mut one = |buf: &mut TileBuffer, &(c, r): &(u32, PixelRect)| {
         let Some(rect) = r.intersect(&tile) else {
@@ -380,16 +398,6 @@ fn render_tile<M: ConvexCells + ?Sized>(
         if let Err(SetupError::TooManyFaces(_)) = setup.prepare(mesh, values, c as usize, view) {
             return; // rejected by validate()
         }
-        scan_cell(
-            &setup,
-            view,
-            rect,
-            &mut scan,
-            |p| thr <= 0.0 || buf.is_live_with_run(p, thr),
-            &mut frags,
-        );
-        let n = frags.count;
-        total += n as u64;
         // The first band with a batch kernel that the cell's value range meets. Fragments
         // that lie inside it (in the paper scene, all but those crossing a band boundary)
         // take the batch kernel; the others are split by the general path.
@@ -402,10 +410,53 @@ fn render_tile<M: ConvexCells + ?Sized>(
             .bands()
             .iter()
             .zip(kernels)
-            .position(|(b, k)| k.is_some() && b.range[0] <= hi && lo < b.range[1]);
+            .position(|(b, k)| k.is_some() && b.range[0] <= hi && lo < b.range[1])
+            .and_then(|k| Some((k, kernels[k].as_ref()?)));
+        if let (true, Some((band, kern)), Some(tet)) = (fused, kernel, setup.small_tet()) {
+            // The band must be the only one the cell's values meet, and the cell must not
+            // reach its upper end (the fused kernel emits nothing below the band).
+            let alone = tf
+                .bands()
+                .iter()
+                .enumerate()
+                .all(|(b, r)| b == band || !(r.range[0] <= hi && lo < r.range[1]));
+            if alone && hi < kern.range().1 {
+                // The fused kernel; the pixels it leaves go through the general path below.
+                frags.count = 0;
+                let runs = buf.runs_mut();
+                let band = band as u32;
+                let counts = if view.perspective {
+                    scan_tet_runs::<true>(setup, &tet, rect, scan, kern, band, runs, frags)
+                } else {
+                    scan_tet_runs::<false>(setup, &tet, rect, scan, kern, band, runs, frags)
+                };
+                total += counts.fragments;
+                buf.live -= counts.terminated;
+                for q in 0..frags.count {
+                    let p = frags.pixel[q] as usize;
+                    if thr > 0.0 && !buf.is_live_with_run(p, thr) {
+                        continue;
+                    }
+                    total += 1;
+                    let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);
+                    accumulate_fragment(buf, tf, kernels, p, band, kern, len, f_in, f_out, thr);
+                }
+                return;
+            }
+        }
+        scan_cell(
+            setup,
+            view,
+            rect,
+            scan,
+            |p| thr <= 0.0 || buf.is_live_with_run(p, thr),
+            frags,
+        );
+        let n = frags.count;
+        total += n as u64;
         let (pix, len) = (&frags.pixel[..n], &frags.length[..n]);
         let (f_in, f_out) = (&frags.f_in[..n], &frags.f_out[..n]);
-        match kernel.and_then(|k| Some((k, kernels[k].as_ref()?))) {
+        match kernel {
             Some((band, kern)) if accumulate => {
                 let depth = &mut scratch[..n];
                 kern.depths(len, f_in, f_out, depth);
@@ -413,26 +464,21 @@ fn render_tile<M: ConvexCells + ?Sized>(
                     let p = pix[q] as usize;
                     if kern.contains(f_in[q], f_out[q]) {
                         buf.add_depth(p, band as u32, depth[q], kernels, thr);
+                        buf.end_fragment(p, thr);
                     } else {
-                        // Split at band boundaries; grey-band pieces join the runs too.
-                        for_each_piece(tf, len[q], f_in[q], f_out[q], |b, l, fa, fb| {
-                            if let Some(k) = &kernels[b] {
-                                buf.add_depth(p, b as u32, k.depth(l, fa, fb), kernels, thr);
-                            } else {
-                                buf.flush(p, kernels);
-                                let seg = integrate_band(
-                                    &tf.bands()[b],
-                                    tf.density_scale(),
-                                    tf.mode(),
-                                    l,
-                                    fa,
-                                    fb,
-                                );
-                                buf.add(p, &seg, mode);
-                            }
-                        });
+                        accumulate_fragment(
+                            buf,
+                            tf,
+                            kernels,
+                            p,
+                            band as u32,
+                            kern,
+                            len[q],
+                            f_in[q],
+                            f_out[q],
+                            thr,
+                        );
                     }
-                    buf.end_fragment(p, thr);
                 }
             }
             Some((_, kern)) => {
@@ -468,11 +514,84 @@ fn render_tile<M: ConvexCells + ?Sized>(
                 if thr > 0.0 && buf.live == 0 {
                     break;
                 }
-                one(&mut buf, cell);
+                one(buf, cell);
             }
         }
-        Compositing::BackToFront => cells.iter().rev().for_each(|cell| one(&mut buf, cell)),
+        Compositing::BackToFront => cells.iter().rev().for_each(|cell| one(buf, cell)),
     }
     buf.flush_all(kernels);
-    (buf, total)
+    let tw = scan.tw;
+    for (k, (color, trans)) in out.iter_mut().enumerate() {
+        color.copy_from_slice(&buf.color[k * tw..(k + 1) * tw]);
+        trans.copy_from_slice(&buf.trans[k * tw..(k + 1) * tw]);
+    }
+    total
+}
+
+/// Tests: turns the fused kernel off, so that its images can be compared with the general
+/// path's (which must give the same bits).
+#[cfg(test)]
+pub(crate) static FUSED_OFF: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
+/// A worker's buffers, reused across its tiles.
+struct TileScratch {
+    scan: TileScan,
+    buf: TileBuffer,
+    frags: Fragments,
+    depths: Vec<f64>,
+    setup: CellSetup,
+}
+
+impl TileScratch {
+    fn new(view: &View, npix: usize) -> Self {
+        Self {
+            scan: TileScan::new(
+                view,
+                PixelRect {
+                    x0: 0,
+                    y0: 0,
+                    x1: 0,
+                    y1: 0,
+                },
+            ),
+            buf: TileBuffer::new(npix),
+            frags: Fragments::new(npix),
+            depths: vec![0.0; npix],
+            setup: CellSetup::default(),
+        }
+    }
+}
+
+/// Composites one fragment of a live pixel `p` front to back with depth runs: into the run
+/// of `band` when it lies inside it, else split at band boundaries (grey-band pieces join
+/// runs too, the others are integrated in full); then ends the fragment.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn accumulate_fragment(
+    buf: &mut TileBuffer,
+    tf: &TransferFunction,
+    kernels: &[Option<BandKernel>],
+    p: usize,
+    band: u32,
+    kern: &BandKernel,
+    len: f64,
+    f_in: f64,
+    f_out: f64,
+    thr: f64,
+) {
+    if kern.contains(f_in, f_out) {
+        buf.add_depth(p, band, kern.depth(len, f_in, f_out), kernels, thr);
+    } else {
+        for_each_piece(tf, len, f_in, f_out, |b, l, fa, fb| {
+            if let Some(k) = &kernels[b] {
+                buf.add_depth(p, b as u32, k.depth(l, fa, fb), kernels, thr);
+            } else {
+                buf.flush(p, kernels);
+                let seg = integrate_band(&tf.bands()[b], tf.density_scale(), tf.mode(), l, fa, fb);
+                buf.add(p, &seg, Compositing::FrontToBack);
+            }
+        });
+    }
+    buf.end_fragment(p, thr);
 }

@@ -161,6 +161,17 @@ pub(crate) fn expm1_nonpositive(x: f64) -> f64 {
     scale * p + (scale - 1.0)
 }
 
+/// See [`BandKernel::depth_constants`]: `depth = depth_scale·L·max(0, density_lo +
+/// density_step·((f̄ − range_lo)·inv_width))`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DepthConstants {
+    pub density_lo: f64,
+    pub density_step: f64,
+    pub range_lo: f64,
+    pub inv_width: f64,
+    pub depth_scale: f64,
+}
+
 /// A band prepared for integrating many fragments at once (the grey-σ case, `σ > 0`): the
 /// density as `ρ(f) = ρ_lo + (ρ_hi − ρ_lo)·(f − f_lo)·(1/(f_hi − f_lo))` and the optical-depth
 /// factor `s·σ`, so that a batch of fragments costs a few multiply-adds and one branch-free
@@ -231,6 +242,24 @@ impl BandKernel {
         } else {
             0.0
         }
+    }
+
+    /// The constants of [`BandKernel::depth`], for lane-parallel copies of it.
+    #[inline]
+    pub fn depth_constants(&self) -> DepthConstants {
+        DepthConstants {
+            density_lo: self.band.density[0],
+            density_step: self.density_step,
+            range_lo: self.band.range[0],
+            inv_width: self.inv_width,
+            depth_scale: self.depth_scale,
+        }
+    }
+
+    /// The band's value range `[lo, hi)`.
+    #[inline]
+    pub fn range(&self) -> (f64, f64) {
+        (self.band.range[0], self.band.range[1])
     }
 
     /// `1/σ`.

@@ -75,6 +75,9 @@ pub mod frame;
 pub mod integrate;
 pub mod output;
 pub mod raster;
+mod runs;
+#[cfg(test)]
+mod runs_tests;
 pub mod slicing;
 pub mod transfer;
 

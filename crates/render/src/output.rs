@@ -67,6 +67,9 @@ pub fn srgb_encode(x: f64) -> f64 {
     }
 }
 
+/// One row of a tile of an [`Image`]: colour and transmittance.
+pub(crate) type TileRow<'a> = (&'a mut [[f64; 3]], &'a mut [[f64; 3]]);
+
 /// A rendered frame: premultiplied linear colour and accumulated transmittance per pixel.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Image {
@@ -89,6 +92,18 @@ impl Image {
         }
     }
 
+    /// An image whose every pixel is about to be written (zeroed memory is mapped lazily, so
+    /// the tile workers that write it also take its page faults, in parallel).
+    pub(crate) fn zeroed(width: u32, height: u32) -> Self {
+        let n = width as usize * height as usize;
+        Self {
+            width,
+            height,
+            color: vec![[0.0; 3]; n],
+            trans: vec![[0.0; 3]; n],
+        }
+    }
+
     /// Width in pixels.
     #[must_use]
     pub fn width(&self) -> u32 {
@@ -105,10 +120,32 @@ impl Image {
         j as usize * self.width as usize + i as usize
     }
 
+    /// Sets one pixel (tests).
+    #[cfg(test)]
     pub(crate) fn set(&mut self, i: u32, j: u32, color: [f64; 3], trans: [f64; 3]) {
         let k = self.idx(i, j);
         self.color[k] = color;
         self.trans[k] = trans;
+    }
+
+    /// The image cut into square tiles of edge `ts` (row-major tile order), each as its rows
+    /// of colour and transmittance, so that tiles can be written in parallel.
+    pub(crate) fn tiles_mut(&mut self, ts: u32) -> Vec<Vec<TileRow<'_>>> {
+        let (w, ts) = (self.width as usize, ts as usize);
+        let tx = w.div_ceil(ts);
+        let ty = (self.height as usize).div_ceil(ts);
+        let mut tiles: Vec<Vec<TileRow<'_>>> = (0..tx * ty).map(|_| Vec::new()).collect();
+        for (y, (c, t)) in self
+            .color
+            .chunks_mut(w)
+            .zip(self.trans.chunks_mut(w))
+            .enumerate()
+        {
+            for (k, pair) in c.chunks_mut(ts).zip(t.chunks_mut(ts)).enumerate() {
+                tiles[(y / ts) * tx + k].push(pair);
+            }
+        }
+        tiles
     }
 
     /// Premultiplied linear colour of pixel `(i, j)`.

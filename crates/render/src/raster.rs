@@ -228,7 +228,7 @@ pub(crate) fn screen_bounds(camera: &Camera, cam: &[DVec3]) -> Option<PixelRect>
 /// `⌈v⌉` with `v` clamped to `±2^40` (far outside any image), without a libm call
 /// (baseline x86-64 has no rounding instruction); NaN gives 0.
 #[inline(always)]
-fn ceil_i64(v: f64) -> i64 {
+pub(crate) fn ceil_i64(v: f64) -> i64 {
     let v = v.clamp(-LIMIT, LIMIT);
     let t = v as i64;
     t + i64::from((t as f64) < v)
@@ -236,7 +236,7 @@ fn ceil_i64(v: f64) -> i64 {
 
 /// `⌊v⌋` with `v` clamped to `±2^40`, without a libm call; NaN gives 0.
 #[inline(always)]
-fn floor_i64(v: f64) -> i64 {
+pub(crate) fn floor_i64(v: f64) -> i64 {
     let v = v.clamp(-LIMIT, LIMIT);
     let t = v as i64;
     t - i64::from((t as f64) > v)
@@ -432,17 +432,93 @@ impl CellSetup {
     }
 }
 
+impl CellSetup {
+    /// The columns `[x0, x1)` of row `j` of `rect` that the cell can cover: the row's span
+    /// over the projected vertex hull (all vertex pairs, a superset of the edges), widened by
+    /// a pixel; exact coverage is still decided per pixel. The whole row of `rect` when some
+    /// vertex is not in front of the eye.
+    #[inline(always)]
+    pub fn row_span(&self, rect: PixelRect, j: u32) -> Option<(u32, u32)> {
+        let (mut x0, mut x1) = (rect.x0, rect.x1);
+        let proj = &self.proj[..self.n_proj];
+        if !proj.is_empty() {
+            let y = f64::from(j) + 0.5;
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for pa in proj {
+                if pa[1] == y {
+                    lo = lo.min(pa[0]);
+                    hi = hi.max(pa[0]);
+                }
+            }
+            for &[ya, yb, xa, slope] in &self.pairs[..self.n_pairs] {
+                if (ya - y) * (yb - y) < 0.0 {
+                    let x = xa + (y - ya) * slope;
+                    lo = lo.min(x);
+                    hi = hi.max(x);
+                }
+            }
+            if lo > hi {
+                return None;
+            }
+            x0 = x0.max((ceil_i64(lo - 0.5) - 1).max(0) as u32);
+            x1 = x1.min((floor_i64(hi - 0.5) + 2).clamp(0, i64::from(u32::MAX)) as u32);
+        }
+        (x0 < x1).then_some((x0, x1))
+    }
+
+    /// The projected vertices and the vertex pairs `(py_a, py_b, px_a, dx/dy)` of
+    /// [`CellSetup::row_span`] (no vertices when some vertex is not in front of the eye).
+    #[inline]
+    pub fn hull(&self) -> (&[[f64; 2]], &[[f64; 4]]) {
+        (&self.proj[..self.n_proj], &self.pairs[..self.n_pairs])
+    }
+
+    /// The planes and field of a tetrahedron seen from outside with a linear field: at most
+    /// three entry and three exit planes, no edge-on face (the case of [`row_small`] and of
+    /// the fused kernel in [`crate::runs`]).
+    #[inline]
+    pub fn small_tet(&self) -> Option<SmallTet<'_>> {
+        match self.field {
+            FieldSetup::Linear { fe, g }
+                if self.n_edge == 0 && self.n_front <= 3 && self.n_back <= 3 =>
+            {
+                Some(SmallTet {
+                    front: &self.front[..self.n_front],
+                    back: &self.back[..self.n_back],
+                    fe,
+                    g,
+                })
+            }
+            _ => None,
+        }
+    }
+}
+
+/// See [`CellSetup::small_tet`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SmallTet<'a> {
+    /// Entry planes.
+    pub front: &'a [Affine],
+    /// Exit planes.
+    pub back: &'a [Affine],
+    /// `f` at the eye (perspective) or at the pixel's ray origin (orthographic).
+    pub fe: Affine,
+    /// `f`'s rate along the ray parameter.
+    pub g: Affine,
+}
+
 /// Per-tile constants and scratch rows of the span kernel ([`scan_cell`]).
 #[derive(Clone, Debug)]
 pub(crate) struct TileScan {
     /// The tile.
-    rect: PixelRect,
+    pub rect: PixelRect,
     /// Tile width.
-    tw: usize,
+    pub tw: usize,
     /// Column index of each tile column, as `f64`.
     cols: Vec<f64>,
-    /// Perspective: `k_ij = |forward + u·right + v·true_up|` per tile pixel (row-major).
-    k: Vec<f64>,
+    /// Perspective: `k_ij = |forward + u·right + v·true_up|` per tile pixel (row-major),
+    /// then [`crate::runs::LANES`] padding entries, so a group of lanes can always be loaded.
+    pub k: Vec<f64>,
     /// Entry (`w_in` or `t_in`) per column of the current row, then `τ_in`.
     entry: Vec<f64>,
     /// Exit (`w_out` or `t_out`) per column of the current row, then `τ_out`.
@@ -453,29 +529,44 @@ pub(crate) struct TileScan {
 
 impl TileScan {
     pub fn new(view: &View, rect: PixelRect) -> Self {
+        let mut scan = Self {
+            rect,
+            tw: 0,
+            cols: Vec::new(),
+            k: Vec::new(),
+            entry: Vec::new(),
+            exit: Vec::new(),
+            covered: Vec::new(),
+        };
+        scan.reset(view, rect);
+        scan
+    }
+
+    /// Prepares for tile `rect`, reusing the allocations (a fresh one per tile cost page
+    /// faults: glibc maps buffers this large anew each time).
+    pub fn reset(&mut self, view: &View, rect: PixelRect) {
         let tw = (rect.x1 - rect.x0) as usize;
-        let th = (rect.y1 - rect.y0) as usize;
-        let cols: Vec<f64> = (rect.x0..rect.x1).map(f64::from).collect();
-        let mut k = Vec::new();
+        self.rect = rect;
+        self.tw = tw;
+        self.cols.clear();
+        self.cols.extend((rect.x0..rect.x1).map(f64::from));
+        self.k.clear();
         if view.perspective {
-            k.reserve(tw * th);
             for j in rect.y0..rect.y1 {
                 let v = view.dv * f64::from(j) + view.v0;
-                for &fi in &cols {
+                for &fi in &self.cols {
                     let u = view.du * fi + view.u0;
-                    k.push((1.0 + u * u + v * v).sqrt());
+                    self.k.push((1.0 + u * u + v * v).sqrt());
                 }
             }
+            self.k.extend([1.0; crate::runs::LANES]);
         }
-        Self {
-            rect,
-            tw,
-            cols,
-            k,
-            entry: vec![0.0; tw],
-            exit: vec![0.0; tw],
-            covered: vec![false; tw],
+        for row in [&mut self.entry, &mut self.exit] {
+            row.clear();
+            row.resize(tw, 0.0);
         }
+        self.covered.clear();
+        self.covered.resize(tw, false);
     }
 
     /// Pixels in the tile.
@@ -525,6 +616,17 @@ impl Fragments {
             f_out: vec![0.0; n],
         }
     }
+
+    /// Makes room for `n` fragments (keeping the allocations).
+    pub fn reserve(&mut self, n: usize) {
+        self.count = 0;
+        if self.pixel.len() < n {
+            self.pixel.resize(n, 0);
+            self.length.resize(n, 0.0);
+            self.f_in.resize(n, 0.0);
+            self.f_out.resize(n, 0.0);
+        }
+    }
 }
 
 /// Fills `out` with every pixel of `rect` (inside the tile of `scan`) whose ray crosses the
@@ -547,7 +649,6 @@ pub(crate) fn scan_cell(
     let front = &setup.front[..setup.n_front];
     let back = &setup.back[..setup.n_back];
     let edge = &setup.edge[..setup.n_edge];
-    let proj = &setup.proj[..setup.n_proj];
     let tile = scan.rect;
     let tw = scan.tw;
     let mut count = 0usize;
@@ -559,34 +660,9 @@ pub(crate) fn scan_cell(
     };
     for j in rect.y0..rect.y1 {
         let jf = f64::from(j);
-        let (mut x0, mut x1) = (rect.x0, rect.x1);
-        if !proj.is_empty() {
-            // The row's span over the projected hull (all vertex pairs: a superset of the
-            // edges), widened by a pixel; exact coverage is still decided per pixel below.
-            let y = jf + 0.5;
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for pa in proj {
-                if pa[1] == y {
-                    lo = lo.min(pa[0]);
-                    hi = hi.max(pa[0]);
-                }
-            }
-            for &[ya, yb, xa, slope] in &setup.pairs[..setup.n_pairs] {
-                if (ya - y) * (yb - y) < 0.0 {
-                    let x = xa + (y - ya) * slope;
-                    lo = lo.min(x);
-                    hi = hi.max(x);
-                }
-            }
-            if lo > hi {
-                continue;
-            }
-            x0 = x0.max((ceil_i64(lo - 0.5) - 1).max(0) as u32);
-            x1 = x1.min((floor_i64(hi - 0.5) + 2).clamp(0, i64::from(u32::MAX)) as u32);
-            if x0 >= x1 {
-                continue;
-            }
-        }
+        let Some((x0, x1)) = setup.row_span(rect, j) else {
+            continue;
+        };
         let n = (x1 - x0) as usize;
         let off = (x0 - tile.x0) as usize;
         let row_base = (j - tile.y0) as usize * tw + off;

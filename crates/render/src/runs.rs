@@ -1,0 +1,308 @@
+//! The fused kernel of the common case: a tetrahedron seen from outside, with its whole value
+//! range inside one grey band, composited front to back with constant colours.
+//!
+//! Such a cell only adds optical depth to the pixels' pending runs ([`crate::composite`]), so
+//! scan conversion, integration and compositing fuse into one pass over each row, in groups of
+//! [`LANES`] adjacent pixels with masks instead of branches: the entry and exit planes, the
+//! reciprocals, the length and `f` at both ends, the band's depth, the liveness test and the
+//! add all run lane-parallel on contiguous pixels, with no compaction and no scatter, so the
+//! compiler turns each group into a few vector instructions (AVX2 where the CPU has it, see
+//! [`crate::simd`]). Every lane's arithmetic is exactly that of [`crate::raster`]'s per-pixel
+//! path and of [`BandKernel::depth`], in the same order, so the image is bitwise the one the
+//! general path gives.
+//!
+//! A group goes to the general path instead ([`Fragments`], handled by the caller) when one of
+//! its covered pixels has no pending run of this band (another band's must be flushed first)
+//! or when `f` leaves the band at its upper end. Below the band nothing is emitted (the caller
+//! makes sure no other band meets the cell's value range), so a piece crossing the band's
+//! lower boundary is cut there exactly as [`crate::slicing::for_each_piece`] cuts it.
+
+use crate::composite::RunsMut;
+use crate::integrate::BandKernel;
+use wide::f64x4 as V;
+
+use crate::raster::{ceil_i64, floor_i64, CellSetup, Fragments, PixelRect, SmallTet, TileScan};
+
+/// Pixels per group.
+pub(crate) const LANES: usize = 4;
+
+/// What [`scan_tet_runs`] did.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct RunCounts {
+    /// Live covered pixels whose runs took the cell's depth.
+    pub fragments: u64,
+    /// Of those, the pixels that the cell terminated.
+    pub terminated: usize,
+}
+
+/// Adds the optical depth of tetrahedron `tet` (in band `band`, whose kernel is `kern`) to
+/// the pending runs of the live pixels of `rect` it covers; pixels that need the general path
+/// are appended to `rest` (whose `count` the caller resets), liveness not yet tested.
+///
+/// `tet` is `setup`'s [`CellSetup::small_tet`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
+    setup: &CellSetup,
+    tet: &SmallTet<'_>,
+    rect: PixelRect,
+    scan: &TileScan,
+    kern: &BandKernel,
+    band: u32,
+    runs: RunsMut<'_>,
+    rest: &mut Fragments,
+) -> RunCounts {
+    let RunsMut {
+        band: run_band,
+        depth: run_depth,
+        limit: run_limit,
+    } = runs;
+    let tile = scan.rect;
+    let tw = scan.tw;
+    let mut counts = RunCounts::default();
+    let mut n_rest = rest.count;
+    let (front_pad, back_pad) = if PERSPECTIVE {
+        (f64::INFINITY, 0.0)
+    } else {
+        (0.0, f64::INFINITY)
+    };
+    let (band_lo, band_hi) = kern.range();
+    let depth_of = DepthKernel::new(kern);
+    let (v_band_lo, v_band_hi) = (V::splat(band_lo), V::splat(band_hi));
+    let lane = V::new([0.0, 1.0, 2.0, 3.0]);
+    let hull = TetHull::new(setup);
+    for j in rect.y0..rect.y1 {
+        let span = match &hull {
+            Some(h) => h.row_span(rect, j),
+            None => setup.row_span(rect, j),
+        };
+        let Some((x0, x1)) = span else {
+            continue;
+        };
+        let jf = f64::from(j);
+        // Planes padded with the identities of min / max, as in raster::row_small.
+        let mut fr = [V::splat(front_pad); 3];
+        let mut fd = [V::ZERO; 3];
+        for (q, a) in tet.front.iter().enumerate() {
+            fr[q] = V::splat(a.row(jf));
+            fd[q] = V::splat(a.di);
+        }
+        let mut br = [V::splat(back_pad); 3];
+        let mut bd = [V::ZERO; 3];
+        for (q, a) in tet.back.iter().enumerate() {
+            br[q] = V::splat(a.row(jf));
+            bd[q] = V::splat(a.di);
+        }
+        let (g_row, g_di) = (V::splat(tet.g.row(jf)), V::splat(tet.g.di));
+        let (fe_row, fe_di) = (V::splat(tet.fe.row(jf)), V::splat(tet.fe.di));
+        let (fe_c, g_c) = (V::splat(tet.fe.c), V::splat(tet.g.c));
+        let (x0f, x1f) = (V::splat(f64::from(x0)), V::splat(f64::from(x1)));
+        let row_start = (j - tile.y0) as usize * tw;
+        // Groups aligned to the tile's columns.
+        let mut gx = tile.x0 + ((x0 - tile.x0) & !(LANES as u32 - 1));
+        while gx < x1 {
+            let base = row_start + (gx - tile.x0) as usize;
+            let x = V::splat(f64::from(gx)) + lane;
+            let inside = x.simd_ge(x0f) & x.simd_lt(x1f);
+            let (covered, len, f_in, f_out) = if PERSPECTIVE {
+                let k = V::new(lanes(&scan.k, base));
+                let w_in = V::splat(f64::INFINITY)
+                    .fast_min(fr[0] + fd[0] * x)
+                    .fast_min(fr[1] + fd[1] * x)
+                    .fast_min(fr[2] + fd[2] * x);
+                let w_out = V::ZERO
+                    .fast_max(br[0] + bd[0] * x)
+                    .fast_max(br[1] + bd[1] * x)
+                    .fast_max(br[2] + bd[2] * x);
+                let covered = inside & w_in.simd_gt(w_out) & w_out.simd_gt(V::ZERO);
+                let (t_in, t_out) = (V::ONE / w_in, V::ONE / w_out);
+                let gg = g_row + g_di * x;
+                (
+                    covered,
+                    k * (t_out - t_in),
+                    fe_c + t_in * gg,
+                    fe_c + t_out * gg,
+                )
+            } else {
+                let t_in = V::ZERO
+                    .fast_max(fr[0] + fd[0] * x)
+                    .fast_max(fr[1] + fd[1] * x)
+                    .fast_max(fr[2] + fd[2] * x);
+                let t_out = V::splat(f64::INFINITY)
+                    .fast_min(br[0] + bd[0] * x)
+                    .fast_min(br[1] + bd[1] * x)
+                    .fast_min(br[2] + bd[2] * x);
+                let covered = inside & t_in.simd_lt(t_out) & t_out.simd_lt(V::splat(f64::INFINITY));
+                let f0 = fe_row + fe_di * x;
+                (covered, t_out - t_in, f0 + t_in * g_c, f0 + t_out * g_c)
+            };
+            let covered_bits = covered.to_bitmask();
+            if covered_bits == 0 {
+                gx += LANES as u32;
+                continue;
+            }
+            // Per lane, as slicing::for_each_piece would cut it: the whole piece inside the
+            // band, the part above `band_lo` of a piece crossing it (the part below is in no
+            // band), or nothing (below the band).
+            let (lo, hi) = (f_in.fast_min(f_out), f_in.fast_max(f_out));
+            let inside_band = lo.simd_ge(v_band_lo) & hi.simd_lt(v_band_hi);
+            let cut = lo.simd_lt(v_band_lo) & v_band_lo.simd_lt(hi) & hi.simd_lt(v_band_hi);
+            let handled = inside_band | cut | hi.simd_le(v_band_lo);
+            let bands = &run_band[base..base + LANES];
+            let mut same_band = 0u32;
+            for (l, &b) in bands.iter().enumerate() {
+                same_band |= u32::from(b == band) << l;
+            }
+            if covered_bits & !(handled.to_bitmask() & same_band) != 0 {
+                let (len, f_in, f_out) = (len.to_array(), f_in.to_array(), f_out.to_array());
+                for l in 0..LANES {
+                    if covered_bits & (1 << l) != 0 {
+                        rest.pixel[n_rest] = (base + l) as u32;
+                        rest.length[n_rest] = len[l];
+                        rest.f_in[n_rest] = f_in[l];
+                        rest.f_out[n_rest] = f_out[l];
+                        n_rest += 1;
+                    }
+                }
+                gx += LANES as u32;
+                continue;
+            }
+            let mut d = depth_of.depth(len, f_in, f_out);
+            if (covered & cut).any() {
+                // for_each_piece's cut at `band_lo`, bit for bit: the piece above it runs
+                // from parameter `tb` to 1 (rising `f`) or from 0 to `tb` (falling).
+                let inv = V::ONE / (f_out - f_in);
+                let tb = ((v_band_lo - f_in) * inv)
+                    .fast_max(V::ZERO)
+                    .fast_min(V::ONE);
+                let rising = cut & f_in.simd_lt(f_out);
+                let falling = cut & f_in.simd_gt(f_out);
+                let d_rising = depth_of.depth(len * (V::ONE - tb), v_band_lo, f_out);
+                let d_falling = depth_of.depth(len * tb, f_in, v_band_lo);
+                d = rising.select(d_rising, falling.select(d_falling, d));
+            }
+            let old = V::new(lanes(run_depth, base));
+            let limit = V::new(lanes(run_limit, base));
+            let take = covered & old.simd_le(limit);
+            let new = old + (take & (inside_band | cut)).select(d, V::ZERO);
+            run_depth[base..base + LANES].copy_from_slice(&new.to_array());
+            let took = take.to_bitmask();
+            let ended = took & !new.simd_le(limit).to_bitmask();
+            counts.fragments += u64::from(ONES[took as usize]);
+            counts.terminated += usize::from(ONES[ended as usize]);
+            gx += LANES as u32;
+        }
+    }
+    rest.count = n_rest;
+    counts
+}
+
+/// Set bits of a lane mask (baseline x86-64 has no `popcnt`; its software fallback cost more
+/// than the rest of a group's bookkeeping).
+const ONES: [u8; 1 << LANES] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
+
+/// `LANES` values of `v` from `base`.
+#[inline(always)]
+fn lanes(v: &[f64], base: usize) -> [f64; LANES] {
+    let mut out = [0.0; LANES];
+    out.copy_from_slice(&v[base..base + LANES]);
+    out
+}
+
+/// [`BandKernel::depth`] on lanes, with the same operations in the same order.
+#[derive(Clone, Copy)]
+struct DepthKernel {
+    density_lo: V,
+    density_step: V,
+    range_lo: V,
+    inv_width: V,
+    depth_scale: V,
+}
+
+impl DepthKernel {
+    fn new(kern: &BandKernel) -> Self {
+        let c = kern.depth_constants();
+        Self {
+            density_lo: V::splat(c.density_lo),
+            density_step: V::splat(c.density_step),
+            range_lo: V::splat(c.range_lo),
+            inv_width: V::splat(c.inv_width),
+            depth_scale: V::splat(c.depth_scale),
+        }
+    }
+
+    #[inline(always)]
+    fn depth(&self, length: V, f_a: V, f_b: V) -> V {
+        let rho_mean = self.density_lo
+            + self.density_step * ((V::splat(0.5) * (f_a + f_b) - self.range_lo) * self.inv_width);
+        // `max(0)` maps NaN to 0, as f64::max does.
+        let depth = self.depth_scale * length * rho_mean.fast_max(V::ZERO);
+        depth.simd_gt(V::ZERO).select(depth, V::ZERO)
+    }
+}
+
+/// [`CellSetup::row_span`] for a tetrahedron's four projected vertices and six vertex pairs,
+/// lane-parallel: the same candidates, the same minimum and maximum, the same columns.
+struct TetHull {
+    vx: V,
+    vy: V,
+    /// Pairs in two groups of lanes, padded with NaN rows, which never cross a row.
+    ya: [V; 2],
+    yb: [V; 2],
+    xa: [V; 2],
+    slope: [V; 2],
+}
+
+impl TetHull {
+    /// `None` unless the cell has four projected vertices (some vertex behind the eye leaves
+    /// none).
+    fn new(setup: &CellSetup) -> Option<Self> {
+        let (proj, pairs) = setup.hull();
+        if proj.len() != 4 || pairs.len() > 2 * LANES {
+            return None;
+        }
+        let mut p = [[f64::NAN; 4]; 2 * LANES];
+        p[..pairs.len()].copy_from_slice(pairs);
+        let col = |c: usize, g: usize| {
+            V::new([
+                p[4 * g][c],
+                p[4 * g + 1][c],
+                p[4 * g + 2][c],
+                p[4 * g + 3][c],
+            ])
+        };
+        Some(Self {
+            vx: V::new([proj[0][0], proj[1][0], proj[2][0], proj[3][0]]),
+            vy: V::new([proj[0][1], proj[1][1], proj[2][1], proj[3][1]]),
+            ya: [col(0, 0), col(0, 1)],
+            yb: [col(1, 0), col(1, 1)],
+            xa: [col(2, 0), col(2, 1)],
+            slope: [col(3, 0), col(3, 1)],
+        })
+    }
+
+    #[inline(always)]
+    fn row_span(&self, rect: PixelRect, j: u32) -> Option<(u32, u32)> {
+        let y = V::splat(f64::from(j) + 0.5);
+        let (inf, neg_inf) = (V::splat(f64::INFINITY), V::splat(f64::NEG_INFINITY));
+        let on = self.vy.simd_eq(y);
+        let mut lo = on.select(self.vx, inf);
+        let mut hi = on.select(self.vx, neg_inf);
+        for g in 0..2 {
+            let crosses = ((self.ya[g] - y) * (self.yb[g] - y)).simd_lt(V::ZERO);
+            let x = self.xa[g] + (y - self.ya[g]) * self.slope[g];
+            lo = lo.fast_min(crosses.select(x, inf));
+            hi = hi.fast_max(crosses.select(x, neg_inf));
+        }
+        let lo = lo.to_array().into_iter().fold(f64::INFINITY, f64::min);
+        let hi = hi.to_array().into_iter().fold(f64::NEG_INFINITY, f64::max);
+        if lo > hi {
+            return None;
+        }
+        let x0 = rect.x0.max((ceil_i64(lo - 0.5) - 1).max(0) as u32);
+        let x1 = rect
+            .x1
+            .min((floor_i64(hi - 0.5) + 2).clamp(0, i64::from(u32::MAX)) as u32);
+        (x0 < x1).then_some((x0, x1))
+    }
+}

@@ -1,0 +1,89 @@
+//! The fused kernel ([`crate::runs`]) against the general path: the same bits.
+
+use proptest::prelude::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use tetcloud_geom::DVec3;
+use tetcloud_order::{PowerSort, SortDirection, View};
+
+use crate::frame::FUSED_OFF;
+use crate::{render, Band, Camera, ColorMode, Image, Projection, RenderOptions, TransferFunction};
+
+/// Serializes the tests that flip [`FUSED_OFF`] (other tests only see correct images either
+/// way, since both paths must agree).
+static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn images_equal(a: &Image, b: &Image) -> Result<(), String> {
+    for j in 0..a.height() {
+        for i in 0..a.width() {
+            let (ca, cb) = (a.color(i, j), b.color(i, j));
+            let (ta, tb) = (a.transmittance(i, j), b.transmittance(i, j));
+            for k in 0..3 {
+                if ca[k].to_bits() != cb[k].to_bits() || ta[k].to_bits() != tb[k].to_bits() {
+                    return Err(format!(
+                        "pixel ({i}, {j}) channel {k}: fused {:?}/{:?}, general {:?}/{:?}",
+                        ca, ta, cb, tb
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn transfer(two_bands: bool) -> TransferFunction {
+    let mut bands = vec![Band::new([0.3, 0.8], [1.0, 0.6, 0.25], [0.0, 1.5])];
+    if two_bands {
+        bands.push(Band::new([0.8, 1.2], [0.2, 0.5, 1.0], [1.5, 0.5]));
+    }
+    TransferFunction::new(bands, 3.0, ColorMode::Constant).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Random Delaunay meshes and views (outside and inside the hull, perspective and
+    /// orthographic), one or two bands, with cells inside, across the lower boundary of,
+    /// and above the first band: the fused image is bitwise the general one.
+    #[test]
+    fn fused_kernel_matches_general_path(
+        seed in any::<u64>(),
+        two_bands in any::<bool>(),
+        ortho in any::<bool>(),
+        inside in any::<bool>(),
+        termination in prop_oneof![Just(0.0), Just(1e-4), Just(0.3)],
+    ) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let points: Vec<DVec3> = (0..300)
+            .map(|_| DVec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
+            .collect();
+        let mesh = tetcloud_delaunay::triangulate(points).unwrap().mesh;
+        let values: Vec<f64> = mesh.points.iter().map(|p| 1.2 * (-p.length_squared()).exp()).collect();
+        let dir = DVec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0))
+            .normalize_or(DVec3::X);
+        let eye = if inside && !ortho { dir * 0.3 } else { dir * 4.0 };
+        let projection = if ortho {
+            Projection::Orthographic { height: 2.5 }
+        } else {
+            Projection::Perspective { fov_y_degrees: if inside { 90.0 } else { 40.0 } }
+        };
+        let target = if inside && !ortho { eye - dir } else { DVec3::ZERO };
+        let cam = Camera::new(eye, target, DVec3::Z, projection, 70, 50).unwrap();
+        let view = if ortho { View::orthographic(cam.forward()) } else { View::perspective(eye) }.unwrap();
+        let order = PowerSort::new(&mesh).unwrap().order(&view, SortDirection::FrontToBack).unwrap().cells;
+        let tf = transfer(two_bands);
+        let options = RenderOptions { termination, tile_size: 16, ..RenderOptions::default() };
+        let _guard = LOCK.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        FUSED_OFF.store(false, std::sync::atomic::Ordering::Relaxed);
+        let fused = render(&mesh, &values, &order, &cam, &tf, &options).unwrap();
+        FUSED_OFF.store(true, std::sync::atomic::Ordering::Relaxed);
+        let general = render(&mesh, &values, &order, &cam, &tf, &options);
+        FUSED_OFF.store(false, std::sync::atomic::Ordering::Relaxed);
+        let general = general.unwrap();
+        prop_assert!(fused.stats.fragments > 0);
+        prop_assert_eq!(fused.stats.fragments, general.stats.fragments);
+        if let Err(e) = images_equal(&fused.image, &general.image) {
+            return Err(TestCaseError::fail(e));
+        }
+    }
+}
