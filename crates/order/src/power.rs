@@ -111,6 +111,10 @@ pub struct PowerSort<'m> {
     /// Bit `i` of `exact_faces[slot]`: face `i` (towards a neighbour in a higher slot) is not
     /// certified by the lemma and is always tested exactly.
     exact_faces: Vec<u8>,
+    /// `centroid − origin` per slot, rounded to `f32`: only the secondary key of exact ties
+    /// uses it, and any deterministic tie-break is correct (violations are repaired), so 12
+    /// bytes and one load beat recomputing it from four vertices in every comparison.
+    centroids: Vec<[f32; 3]>,
     /// `≥ ‖a − origin‖₁` for every vertex `a`.
     h1: f64,
     algorithm: SortAlgorithm,
@@ -179,14 +183,22 @@ impl Keys<'_> {
     }
 
     /// Secondary key for exact primary ties (see the module docs), of the tet in `slot`.
+    #[inline]
     fn secondary(&self, slot: usize) -> (f64, f64) {
         let s = self.sorter;
-        let t = s.order[slot] as usize;
-        let centroid = s.mesh.tet_points(t).iter().copied().sum::<DVec3>() * 0.25 - s.origin;
+        let [x, y, z] = s.centroids[slot];
+        let centroid = DVec3::new(f64::from(x), f64::from(y), f64::from(z));
         match self.view {
             View::Perspective { eye } => ((eye - s.origin - centroid).length_squared(), 0.0),
             View::Orthographic { direction } => (s.powers[slot], direction.dot(centroid)),
         }
+    }
+
+    /// The tuple that [`Keys::cmp`] compares lexicographically, for tet `x`.
+    fn sort_key(&self, x: u32) -> (u64, f64, f64, u32) {
+        let xi = self.sorter.rank[x as usize] as usize;
+        let (s0, s1) = self.secondary(xi);
+        (key_bits(self.key(xi)), s0, s1, x)
     }
 
     /// The total order the sort produces on tets `x` and `y`: primary bits, secondary key,
@@ -254,6 +266,17 @@ impl<'m> PowerSort<'m> {
         let mut powers = vec![0.0; nt];
         let mut center_errors = vec![0.0; nt];
         let mut exact_faces = vec![0u8; nt];
+        let mut centroids = vec![[0.0f32; 3]; nt];
+        centroids
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(ci, out)| {
+                for (k, c) in out.iter_mut().enumerate() {
+                    let t = order[ci * CHUNK + k] as usize;
+                    let g = mesh.tet_points(t).iter().copied().sum::<DVec3>() * 0.25 - origin;
+                    *c = [g.x as f32, g.y as f32, g.z as f32];
+                }
+            });
         centers
             .par_chunks_mut(CHUNK)
             .zip(powers.par_chunks_mut(CHUNK))
@@ -291,6 +314,7 @@ impl<'m> PowerSort<'m> {
             powers,
             center_errors,
             exact_faces,
+            centroids,
             h1,
             algorithm: SortAlgorithm::default(),
         })
@@ -416,6 +440,7 @@ impl<'m> PowerSort<'m> {
         drop(scratch);
         let mut cells: Vec<u32> = items.par_iter().map(|&x| x as u32).collect();
         let mut start = 0;
+        let mut run: Vec<(u64, f64, f64, u32)> = Vec::new();
         while start < items.len() {
             let q = items[start] >> 32;
             let mut end = start + 1;
@@ -423,7 +448,19 @@ impl<'m> PowerSort<'m> {
                 end += 1;
             }
             if end - start > 1 {
-                cells[start..end].sort_unstable_by(|&x, &y| keys.cmp(x, y));
+                // Keys::cmp's order, with each cell's key bits and secondary key computed
+                // once (not per comparison: lattice runs are long and mostly exact ties).
+                run.clear();
+                run.extend(cells[start..end].iter().map(|&c| keys.sort_key(c)));
+                run.sort_unstable_by(|a, b| {
+                    a.0.cmp(&b.0)
+                        .then(a.1.total_cmp(&b.1))
+                        .then(a.2.total_cmp(&b.2))
+                        .then(a.3.cmp(&b.3))
+                });
+                for (dst, k) in cells[start..end].iter_mut().zip(&run) {
+                    *dst = k.3;
+                }
             }
             start = end;
         }

@@ -63,7 +63,12 @@ fn main() {
     let sorter = PowerSort::new(&mesh).unwrap();
     let view = View::perspective(eye).unwrap();
     let (mut best_order, mut sorted) = (f64::INFINITY, None);
-    for _ in 0..runs.max(1) {
+    // ORDER_RUNS=n: time the visibility order alone n times (for profiling it).
+    let order_runs = std::env::var("ORDER_RUNS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(runs.max(1));
+    for _ in 0..order_runs {
         let t = Instant::now();
         let o = sorter.order(&view, SortDirection::FrontToBack).unwrap();
         best_order = best_order.min(t.elapsed().as_secs_f64());
