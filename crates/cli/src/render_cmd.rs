@@ -41,6 +41,11 @@ pub struct RenderArgs {
     /// Print the time of each phase; the `render:` line is the frame itself.
     #[arg(long)]
     pub timings: bool,
+    /// The paper's approximate mode: each tetrahedron is integrated exactly only through its
+    /// thickest point and interpolated across its projection (Shirley–Tuchman). Faster, with
+    /// errors of a few /255 at silhouettes (README: "Fast mode").
+    #[arg(long)]
+    pub fast: bool,
 }
 
 /// A tile progress bar, shown only for big frames on a terminal.
@@ -146,7 +151,10 @@ fn run_in_pool(args: &RenderArgs, scene_file: &scene::SceneFile) -> anyhow::Resu
         &order.cells,
         cam,
         &scene.transfer,
-        &RenderOptions::default(),
+        &RenderOptions {
+            fast: args.fast,
+            ..RenderOptions::default()
+        },
         Some(&progress),
     )
     .context("cannot render")?;

@@ -98,6 +98,10 @@ fn main() {
     if let Some(ts) = std::env::var("TILE").ok().and_then(|s| s.parse().ok()) {
         opts.tile_size = ts;
     }
+    // FAST=1: the approximate mode, and its error against the exact mode.
+    let exact = (std::env::var("FAST").is_ok() && runs > 0)
+        .then(|| render(&mesh, &values, &order, &cam, &tf, &opts).unwrap());
+    opts.fast = exact.is_some();
     if runs == 0 {
         return; // setup only: the baseline for instruction counts of one frame
     }
@@ -137,4 +141,23 @@ fn main() {
         st.fragments as f64 / best / 1e6
     );
     println!("image sums {sum:?}");
+    if let Some(exact) = exact {
+        let (mut max, mut sq, mut n) = (0.0f64, 0.0f64, 0usize);
+        for j in 0..size {
+            for i in 0..size {
+                let (a, b) = (out.image.rgba(i, j), exact.image.rgba(i, j));
+                for k in 0..4 {
+                    let d = f64::from(a[k]) - f64::from(b[k]);
+                    max = max.max(d.abs());
+                    sq += d * d;
+                    n += 1;
+                }
+            }
+        }
+        println!(
+            "fast vs exact (linear premultiplied RGBA, x255): max {:.2}, RMSE {:.3}",
+            max * 255.0,
+            (sq / n as f64).sqrt() * 255.0
+        );
+    }
 }

@@ -18,6 +18,7 @@ use thiserror::Error;
 use crate::camera::Camera;
 use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
+use crate::fast::{tent, Tent, TentSetup};
 use crate::integrate::{integrate_band, integrate_segment_with, BandKernel};
 use crate::output::{Image, TileRow};
 use crate::raster::{
@@ -38,6 +39,9 @@ pub struct RenderOptions {
     pub termination: f64,
     /// Tile edge in pixels.
     pub tile_size: u32,
+    /// The approximate mode ([`crate::fast`]): tetrahedra are integrated exactly only
+    /// through their thickest point and interpolated across their projection.
+    pub fast: bool,
 }
 
 impl Default for RenderOptions {
@@ -48,6 +52,7 @@ impl Default for RenderOptions {
             // 64 measured faster than 32 on the paper scene (fewer cell setups per cell; a
             // 64² tile's buffers stay in L2) and no slower at 1024² with 1M tets.
             tile_size: 64,
+            fast: false,
         }
     }
 }
@@ -373,8 +378,9 @@ fn render_tile<M: ConvexCells + ?Sized>(
         scratch.resize(npix, 0.0);
     }
     // Depth runs (see TileBuffer): front to back with constant band colours.
-    let accumulate =
-        options.compositing == Compositing::FrontToBack && tf.mode() == ColorMode::Constant;
+    let accumulate = options.compositing == Compositing::FrontToBack
+        && tf.mode() == ColorMode::Constant
+        && !options.fast;
     let mode = options.compositing;
     let thr = match mode {
         Compositing::FrontToBack => options.termination,
@@ -397,6 +403,18 @@ fn render_tile<M: ConvexCells + ?Sized>(
         };
         if let Err(SetupError::TooManyFaces(_)) = setup.prepare(mesh, values, c as usize, view) {
             return; // rejected by validate()
+        }
+        if options.fast {
+            if let Some(tet) = setup.small_tet() {
+                match tent(setup, &tet, view, tf, kernels) {
+                    TentSetup::Empty => return,
+                    TentSetup::Tent(t) => {
+                        total += scan_tent(&t, setup, rect, scan, buf, mode, thr);
+                        return;
+                    }
+                    TentSetup::Exact => {}
+                }
+            }
         }
         // The first band with a batch kernel that the cell's value range meets. Fragments
         // that lie inside it (in the paper scene, all but those crossing a band boundary)
@@ -594,4 +612,36 @@ fn accumulate_fragment(
         });
     }
     buf.end_fragment(p, thr);
+}
+
+/// Composites tent `t` ([`crate::fast`]) into the live pixels of `rect` it covers; returns the
+/// number of fragments.
+fn scan_tent(
+    t: &Tent,
+    setup: &CellSetup,
+    rect: PixelRect,
+    scan: &TileScan,
+    buf: &mut TileBuffer,
+    mode: Compositing,
+    thr: f64,
+) -> u64 {
+    let tile = scan.rect;
+    let mut n = 0;
+    for j in rect.y0..rect.y1 {
+        let Some((x0, x1)) = setup.row_span(rect, j) else {
+            continue;
+        };
+        let jf = f64::from(j);
+        let row = (j - tile.y0) as usize * scan.tw;
+        for i in x0..x1 {
+            let w = t.weight(f64::from(i), jf);
+            let p = row + (i - tile.x0) as usize;
+            if w > 0.0 && (thr <= 0.0 || buf.is_live(p, thr)) {
+                buf.add(p, &t.piece(w), mode);
+                buf.end_fragment(p, thr);
+                n += 1;
+            }
+        }
+    }
+    n
 }

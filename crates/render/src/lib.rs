@@ -71,6 +71,7 @@
 pub mod camera;
 pub mod cells;
 pub mod composite;
+mod fast;
 pub mod frame;
 pub mod integrate;
 pub mod output;

@@ -1,0 +1,195 @@
+//! The approximate mode (`--fast`, paper §4, after Shirley & Tuchman 1990).
+//!
+//! A tetrahedron's projection splits into three or four screen triangles over which the same
+//! front and back faces project. Each has one vertex where the tetrahedron is thickest, the
+//! *thick point* `P` (an inner projected vertex, or the crossing of two projected edges), and
+//! its other vertices on the silhouette, where the thickness is zero. The paper's faster mode
+//! integrates the ray exactly only through `P`, giving `I_P` and `T_P`, and interpolates
+//! linearly across each triangle towards `I = 0`, `T = 1` at the silhouette, as graphics
+//! hardware interpolates colours.
+//!
+//! Over a convex silhouette with `P` inside, that piecewise-linear interpolant is the tent
+//! `w(q) = min_e E_e(q)`, where `E_e` is the affine function that is 0 on silhouette edge `e`
+//! and 1 at `P`; each pixel then takes `I = w·I_P` and `T = 1 − w·(1 − T_P)`. So a pixel costs
+//! three or four affine evaluations and a minimum: no face planes, no reciprocals, no `exp`.
+//! The tent is 0 on the silhouette, so pixels on edges that adjacent cells share contribute
+//! nothing twice: no fill rule is needed.
+//!
+//! Cells this does not fit — not tetrahedra, a vertex behind the eye, or a projection too
+//! degenerate to classify exactly — are rendered exactly instead. The error against the exact
+//! mode is measured in the crate docs.
+
+use tetcloud_geom::predicates::orient2d;
+use tetcloud_geom::Orientation;
+
+use crate::integrate::{integrate_segment_with, BandKernel, Segment};
+use crate::raster::{Affine, CellSetup, SmallTet, View};
+use crate::transfer::TransferFunction;
+
+/// A tetrahedron prepared for the approximate mode.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Tent {
+    /// `E_e` per silhouette edge, as affine functions of the pixel indices.
+    pub edges: [Affine; 4],
+    /// Silhouette edges (3 or 4).
+    pub n_edges: usize,
+    /// The exact piece through the thick point.
+    pub peak: Segment,
+}
+
+/// How a cell is drawn in the approximate mode.
+pub(crate) enum TentSetup {
+    /// By its tent.
+    Tent(Tent),
+    /// Exactly (the tent does not apply).
+    Exact,
+    /// Not at all: the ray through the thick point sees nothing, so no ray does.
+    Empty,
+}
+
+/// The tent of the tetrahedron of `setup` (whose [`CellSetup::small_tet`] is `tet`).
+pub(crate) fn tent(
+    setup: &CellSetup,
+    tet: &SmallTet<'_>,
+    view: &View,
+    tf: &TransferFunction,
+    kernels: &[Option<BandKernel>],
+) -> TentSetup {
+    let (proj, _) = setup.hull();
+    let [a, b, c, d] = match proj {
+        &[a, b, c, d] => [a, b, c, d],
+        _ => return TentSetup::Exact,
+    };
+    let p = [a, b, c, d];
+    let side = |i: usize, j: usize, k: usize| orient2d(p[i], p[j], p[k]);
+    // Silhouette (in order) and thick point.
+    let mut silhouette = [[0.0; 2]; 4];
+    let n_edges;
+    let peak;
+    // Class 1: a vertex strictly inside the triangle of the other three.
+    let inner = (0..4).find(|&i| {
+        let [j, k, l] = others(i);
+        let o = side(j, k, l);
+        o != Orientation::Zero && side(j, k, i) == o && side(k, l, i) == o && side(l, j, i) == o
+    });
+    if let Some(i) = inner {
+        let [j, k, l] = others(i);
+        silhouette[..3].copy_from_slice(&[p[j], p[k], p[l]]);
+        n_edges = 3;
+        peak = p[i];
+    } else {
+        // Class 2: two projected edges cross properly; the silhouette alternates their ends.
+        let pairs = [([0, 1], [2, 3]), ([0, 2], [1, 3]), ([0, 3], [1, 2])];
+        let Some(([i, j], [k, l])) = pairs.into_iter().find(|&([i, j], [k, l])| {
+            let (s1, s2) = (side(i, j, k), side(i, j, l));
+            let (s3, s4) = (side(k, l, i), side(k, l, j));
+            [s1, s2, s3, s4].iter().all(|&s| s != Orientation::Zero) && s1 != s2 && s3 != s4
+        }) else {
+            return TentSetup::Exact;
+        };
+        let (pi, pj, pk, pl) = (p[i], p[j], p[k], p[l]);
+        // P = pi + s·(pj − pi) with s from the crossing of the two lines.
+        let r = [pj[0] - pi[0], pj[1] - pi[1]];
+        let q = [pl[0] - pk[0], pl[1] - pk[1]];
+        let den = r[0] * q[1] - r[1] * q[0];
+        let s = ((pk[0] - pi[0]) * q[1] - (pk[1] - pi[1]) * q[0]) / den;
+        if !(s > 0.0 && s < 1.0) {
+            return TentSetup::Exact;
+        }
+        silhouette = [pi, pk, pj, pl];
+        n_edges = 4;
+        peak = [pi[0] + s * r[0], pi[1] + s * r[1]];
+    }
+    let mut edges = [Affine::default(); 4];
+    for e in 0..n_edges {
+        let (u, v) = (silhouette[e], silhouette[(e + 1) % n_edges]);
+        // Cross product (v − u) × (x − u), scaled to 1 at the peak; pixel (i, j) has its centre
+        // at (i + 0.5, j + 0.5).
+        let (ex, ey) = (v[0] - u[0], v[1] - u[1]);
+        let at = |x: f64, y: f64| ex * (y - u[1]) - ey * (x - u[0]);
+        let scale = at(peak[0], peak[1]);
+        if scale == 0.0 || !scale.is_finite() {
+            return TentSetup::Exact;
+        }
+        let inv = 1.0 / scale;
+        edges[e] = Affine {
+            c: at(0.5, 0.5) * inv,
+            di: -ey * inv,
+            dj: ex * inv,
+        };
+    }
+    let Some((len, f_in, f_out)) = ray_through(tet, view, peak) else {
+        return TentSetup::Empty;
+    };
+    let seg = integrate_segment_with(tf, kernels, len, f_in, f_out);
+    if seg == Segment::EMPTY {
+        return TentSetup::Empty;
+    }
+    TentSetup::Tent(Tent {
+        edges,
+        n_edges,
+        peak: seg,
+    })
+}
+
+/// The vertices other than `i`, in cyclic order.
+fn others(i: usize) -> [usize; 3] {
+    [(i + 1) % 4, (i + 2) % 4, (i + 3) % 4]
+}
+
+/// World length and `f` at entry and exit of the ray through screen point `at` (pixel units,
+/// centres at `i + 0.5`), from the cell's exact planes; `None` if it misses the cell.
+fn ray_through(tet: &SmallTet<'_>, view: &View, at: [f64; 2]) -> Option<(f64, f64, f64)> {
+    let (i, j) = (at[0] - 0.5, at[1] - 0.5);
+    let eval = |a: &Affine| a.c + a.di * i + a.dj * j;
+    if view.perspective {
+        let w_in = tet.front.iter().map(eval).fold(f64::INFINITY, f64::min);
+        let w_out = tet.back.iter().map(eval).fold(0.0, f64::max);
+        if !(w_in > w_out && w_out > 0.0) {
+            return None;
+        }
+        let (t_in, t_out) = (1.0 / w_in, 1.0 / w_out);
+        let (u, v) = (view.du * i + view.u0, view.dv * j + view.v0);
+        let k = (1.0 + u * u + v * v).sqrt();
+        let g = eval(&tet.g);
+        Some((
+            k * (t_out - t_in),
+            tet.fe.c + t_in * g,
+            tet.fe.c + t_out * g,
+        ))
+    } else {
+        let t_in = tet.front.iter().map(eval).fold(0.0, f64::max);
+        let t_out = tet.back.iter().map(eval).fold(f64::INFINITY, f64::min);
+        if !(t_in < t_out && t_out < f64::INFINITY) {
+            return None;
+        }
+        let f0 = eval(&tet.fe);
+        Some((t_out - t_in, f0 + t_in * tet.g.c, f0 + t_out * tet.g.c))
+    }
+}
+
+impl Tent {
+    /// The tent's weight at pixel `(i, j)` (0 outside the silhouette).
+    #[inline(always)]
+    pub fn weight(&self, i: f64, j: f64) -> f64 {
+        let mut w = f64::INFINITY;
+        for e in &self.edges[..self.n_edges] {
+            w = w.min(e.c + e.di * i + e.dj * j);
+        }
+        w.max(0.0)
+    }
+
+    /// The interpolated piece at weight `w`.
+    #[inline(always)]
+    pub fn piece(&self, w: f64) -> Segment {
+        let (i, t) = (self.peak.emitted, self.peak.transmittance);
+        Segment {
+            emitted: [w * i[0], w * i[1], w * i[2]],
+            transmittance: [
+                1.0 - w * (1.0 - t[0]),
+                1.0 - w * (1.0 - t[1]),
+                1.0 - w * (1.0 - t[2]),
+            ],
+        }
+    }
+}

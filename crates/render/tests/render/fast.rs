@@ -1,0 +1,188 @@
+//! The approximate mode (`RenderOptions::fast`, Shirley–Tuchman interpolation) against the
+//! exact mode: close on smooth data, exact to first order in thin media, seamless, and exact
+//! fallbacks where the tent does not apply.
+
+use tetcloud_geom::{DVec3, TetMesh};
+use tetcloud_render::{render, Band, ColorMode, Image, RenderOptions, TransferFunction};
+
+use crate::reference::test_tf;
+use crate::support::{kuhn_mesh, ray_box, tet_order, RefCamera, Viewpoint};
+
+fn torus(p: DVec3) -> f64 {
+    let d2 = ((p.x * p.x + p.y * p.y).sqrt() - 0.5).powi(2) + p.z * p.z;
+    (-d2 / 0.1).exp()
+}
+
+fn cam(eye: DVec3, fov: Option<f64>, size: u32) -> RefCamera {
+    RefCamera {
+        eye,
+        target: DVec3::ZERO,
+        up: DVec3::Z,
+        fov_y: fov,
+        ortho_height: 2.6,
+        width: size,
+        height: size,
+    }
+}
+
+fn both(mesh: &TetMesh, values: &[f64], c: &RefCamera, tf: &TransferFunction) -> (Image, Image) {
+    let vp = match c.fov_y {
+        Some(_) => Viewpoint::Eye(c.eye),
+        None => Viewpoint::Direction(c.target - c.eye),
+    };
+    let order = tet_order(mesh, vp);
+    let go = |fast| {
+        let options = RenderOptions {
+            fast,
+            ..RenderOptions::default()
+        };
+        render(mesh, values, &order, &c.camera(), tf, &options)
+            .unwrap()
+            .image
+    };
+    (go(true), go(false))
+}
+
+/// Max abs and RMSE over the colour and alpha channels.
+fn errors(a: &Image, b: &Image) -> (f64, f64) {
+    let (mut max, mut sq, mut n) = (0.0f64, 0.0, 0.0);
+    for j in 0..a.height() {
+        for i in 0..a.width() {
+            let (ca, cb) = (a.color(i, j), b.color(i, j));
+            let mut d = [0.0; 4];
+            for k in 0..3 {
+                d[k] = ca[k] - cb[k];
+            }
+            d[3] = a.alpha(i, j) - b.alpha(i, j);
+            for x in d {
+                assert!(x.is_finite());
+                max = max.max(x.abs());
+                sq += x * x;
+                n += 1.0;
+            }
+        }
+    }
+    (max, (sq / n).sqrt())
+}
+
+/// The paper's torus on a coarse 9³ lattice (cells ~15 px wide), one band. Measured when
+/// this test was written: max 16.0/255, RMSE 2.57/255 in perspective, 12.6 and 2.66 in
+/// orthographic (the 17³ paper scene at 500²: 9.3 and 1.31, README). The bounds are those
+/// numbers with 50% headroom, to catch a broken tent rather than to grade the method; and the
+/// two modes must differ (the fast one is an approximation).
+#[test]
+fn fast_mode_is_close_to_exact_on_the_torus() {
+    let mesh = kuhn_mesh(8, -1.0, 1.0, 0.0, 0);
+    let values: Vec<f64> = mesh.points.iter().map(|&p| torus(p)).collect();
+    let tf = TransferFunction::new(
+        vec![Band::new([0.1, 1.01], [1.0, 0.6, 0.25], [0.0, 1.0])],
+        2.0,
+        ColorMode::Constant,
+    )
+    .unwrap();
+    for c in [
+        cam(DVec3::new(0.73, -4.14, 2.6), Some(30.0), 120),
+        cam(DVec3::new(2.0, -3.0, 2.5), None, 120),
+    ] {
+        let (fast, exact) = both(&mesh, &values, &c, &tf);
+        let (max, rmse) = errors(&fast, &exact);
+        eprintln!(
+            "fast vs exact, {:?}: max {:.2}/255, RMSE {:.3}/255",
+            c.fov_y,
+            max * 255.0,
+            rmse * 255.0
+        );
+        assert!(max > 1e-6, "the approximation should differ somewhere");
+        assert!(max * 255.0 < 24.0 && rmse * 255.0 < 4.0, "{max} {rmse}");
+    }
+}
+
+/// The three-band test transfer function (dense, per-channel σ, band splits inside cells),
+/// constant and mixture colours: the thick point's exact piece carries the splits, and the
+/// error stays bounded. Measured: max 65.5 and 67.2/255, RMSE 7.0 and 7.1/255 (a coarse mesh
+/// and an opaque transfer function are the approximation's worst case); bounds with 50%
+/// headroom.
+#[test]
+fn fast_mode_with_several_bands_and_coloured_sigma() {
+    let mesh = kuhn_mesh(6, -1.0, 1.0, 0.2, 7);
+    let values: Vec<f64> = mesh
+        .points
+        .iter()
+        .map(|&p| (-(p - DVec3::new(0.2, -0.1, 0.1)).length_squared() / 0.6).exp() + 0.1 * p.z)
+        .collect();
+    for mode in [ColorMode::Constant, ColorMode::Mixture] {
+        let tf = test_tf(mode);
+        let c = cam(DVec3::new(2.5, -3.0, 1.8), Some(40.0), 80);
+        let (fast, exact) = both(&mesh, &values, &c, &tf);
+        let (max, rmse) = errors(&fast, &exact);
+        eprintln!(
+            "fast vs exact, 3 bands, {mode:?}: max {:.2}/255, RMSE {:.3}/255",
+            max * 255.0,
+            rmse * 255.0
+        );
+        assert!(max * 255.0 < 100.0 && rmse * 255.0 < 10.5, "{max} {rmse}");
+    }
+}
+
+/// In an optically thin medium `1 − e^{−D} ≈ D`, and in orthographic views the thickness is
+/// exactly linear over each tent triangle, so the fast mode matches the exact one to
+/// `O(D²)`: here `D ≤ 3e-4`, and every pixel's alpha agrees to 1e-3 relative. This pins the
+/// tent geometry (thick points, weights, coverage) and shows there are no seams: a constant
+/// field on a cube, so each pixel's alpha is also the analytic `1 − e^{−sρL}`.
+#[test]
+fn thin_medium_orthographic_is_exact_to_first_order_and_seamless() {
+    let mesh = kuhn_mesh(4, -1.0, 1.0, 0.15, 21);
+    let values = vec![0.5; mesh.points.len()];
+    let s = 1e-4;
+    let tf = TransferFunction::new(
+        vec![Band::new([0.0, 1.0], [1.0, 1.0, 1.0], [1.0, 1.0])],
+        s,
+        ColorMode::Constant,
+    )
+    .unwrap();
+    for eye in [DVec3::new(2.0, -3.0, 2.5), DVec3::new(-1.0, 0.4, 3.0)] {
+        let c = cam(eye, None, 64);
+        let (fast, exact) = both(&mesh, &values, &c, &tf);
+        let mut covered = 0;
+        for j in 0..c.height {
+            for i in 0..c.width {
+                let (o, d) = c.ray(i, j);
+                let len = ray_box(o, d, DVec3::splat(-1.0), DVec3::splat(1.0))
+                    .map_or(0.0, |(a, b)| b - a);
+                let analytic = -(-s * len).exp_m1();
+                let (af, ae) = (fast.alpha(i, j), exact.alpha(i, j));
+                assert!(
+                    (ae - analytic).abs() <= 1e-9 + 1e-9 * analytic,
+                    "exact {ae} vs {analytic}"
+                );
+                assert!(
+                    (af - analytic).abs() <= 1e-3 * analytic + 1e-12,
+                    "pixel ({i}, {j}): fast {af}, analytic {analytic}"
+                );
+                covered += usize::from(analytic > 0.0);
+            }
+        }
+        assert!(covered > 1000);
+    }
+}
+
+/// With the eye inside the mesh, cells that contain it or reach behind it are rendered
+/// exactly; the image stays finite and bounded by the exact one. Measured: max 47.7/255, RMSE
+/// 10.9/255 (cells next to the eye are huge on screen, where screen-space interpolation is
+/// worst); bounds with 50% headroom.
+#[test]
+fn eye_inside_falls_back_to_exact_cells() {
+    let mesh = kuhn_mesh(5, -1.0, 1.0, 0.2, 5);
+    let values: Vec<f64> = mesh.points.iter().map(|&p| torus(p)).collect();
+    let tf = test_tf(ColorMode::Constant);
+    let mut c = cam(DVec3::new(0.05, -0.1, 0.2), Some(80.0), 64);
+    c.target = DVec3::new(1.0, 0.4, 0.1);
+    let (fast, exact) = both(&mesh, &values, &c, &tf);
+    let (max, rmse) = errors(&fast, &exact);
+    eprintln!(
+        "fast vs exact, eye inside: max {:.2}/255, RMSE {:.3}/255",
+        max * 255.0,
+        rmse * 255.0
+    );
+    assert!(max * 255.0 < 72.0 && rmse * 255.0 < 16.5, "{max} {rmse}");
+}
