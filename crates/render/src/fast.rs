@@ -22,8 +22,12 @@
 use tetcloud_geom::predicates::orient2d;
 use tetcloud_geom::Orientation;
 
+use wide::f64x4 as V;
+
+use crate::composite::RunsMut;
 use crate::integrate::{integrate_segment_with, BandKernel, Segment};
-use crate::raster::{Affine, CellSetup, SmallTet, View};
+use crate::raster::{Affine, CellSetup, Fragments, PixelRect, SmallTet, TileScan, View};
+use crate::runs::{same_band, RunCounts, TetHull, LANES, ONES};
 use crate::transfer::TransferFunction;
 
 /// A tetrahedron prepared for the approximate mode.
@@ -192,4 +196,97 @@ impl Tent {
             ],
         }
     }
+}
+
+/// Multiplies tent `t`'s pieces into the product runs ([`crate::composite::TileBuffer::
+/// start_product_runs`]) of band `band` at the live pixels of `rect` it covers, in groups of
+/// [`LANES`] pixels: `T = 1 + w·(T_P − 1)` per pixel. The tent's peak must be a piece of that
+/// grey band alone (its light `(C/σ)(1 − T_P)`). Covered pixels whose run is of another band
+/// are appended to `rest` (pixel, and the weight in `length`) for the caller.
+pub(crate) fn scan_tent_runs(
+    t: &Tent,
+    setup: &CellSetup,
+    rect: PixelRect,
+    scan: &TileScan,
+    band: u32,
+    runs: RunsMut<'_>,
+    rest: &mut Fragments,
+) -> RunCounts {
+    let RunsMut {
+        band: run_band,
+        depth: run_product,
+        limit: run_limit,
+    } = runs;
+    let tile = scan.rect;
+    let mut counts = RunCounts::default();
+    let mut n_rest = rest.count;
+    let em1 = V::splat(t.peak.transmittance[0] - 1.0);
+    let hull = TetHull::new(setup);
+    let lane = V::new([0.0, 1.0, 2.0, 3.0]);
+    let n = t.n_edges;
+    let mut di = [V::ZERO; 4];
+    for (d, e) in di.iter_mut().zip(&t.edges[..n]) {
+        *d = V::splat(e.di);
+    }
+    for j in rect.y0..rect.y1 {
+        let span = match &hull {
+            Some(h) => h.row_span(rect, j),
+            None => setup.row_span(rect, j),
+        };
+        let Some((x0, x1)) = span else {
+            continue;
+        };
+        let jf = f64::from(j);
+        // Each edge's row constant; a missing fourth edge never wins the minimum.
+        let mut row = [V::splat(f64::INFINITY); 4];
+        for (r, e) in row.iter_mut().zip(&t.edges[..n]) {
+            *r = V::splat(e.c + e.dj * jf);
+        }
+        let (x0f, x1f) = (V::splat(f64::from(x0)), V::splat(f64::from(x1)));
+        let row_start = (j - tile.y0) as usize * scan.tw;
+        let mut gx = tile.x0 + ((x0 - tile.x0) & !(LANES as u32 - 1));
+        while gx < x1 {
+            let base = row_start + (gx - tile.x0) as usize;
+            let x = V::splat(f64::from(gx)) + lane;
+            let inside = x.simd_ge(x0f) & x.simd_lt(x1f);
+            let w = (row[0] + di[0] * x)
+                .fast_min(row[1] + di[1] * x)
+                .fast_min(row[2] + di[2] * x)
+                .fast_min(row[3] + di[3] * x);
+            let covered = inside & w.simd_gt(V::ZERO);
+            let covered_bits = covered.to_bitmask();
+            gx += LANES as u32;
+            if covered_bits == 0 {
+                continue;
+            }
+            let bands = &run_band[base..base + LANES];
+            let same_band = same_band(bands, band);
+            if covered_bits & !same_band != 0 {
+                let w = w.to_array();
+                for (l, &wl) in w.iter().enumerate() {
+                    if covered_bits & (1 << l) != 0 {
+                        rest.pixel[n_rest] = (base + l) as u32;
+                        rest.length[n_rest] = wl;
+                        n_rest += 1;
+                    }
+                }
+                continue;
+            }
+            let mut old = [0.0; LANES];
+            old.copy_from_slice(&run_product[base..base + LANES]);
+            let old = V::new(old);
+            let mut limit = [0.0; LANES];
+            limit.copy_from_slice(&run_limit[base..base + LANES]);
+            let limit = V::new(limit);
+            let take = covered & old.simd_ge(limit);
+            let new = old * take.select(V::ONE + w * em1, V::ONE);
+            run_product[base..base + LANES].copy_from_slice(&new.to_array());
+            let took = take.to_bitmask();
+            let ended = took & !new.simd_ge(limit).to_bitmask();
+            counts.fragments += u64::from(ONES[took as usize]);
+            counts.terminated += usize::from(ONES[ended as usize]);
+        }
+    }
+    rest.count = n_rest;
+    counts
 }

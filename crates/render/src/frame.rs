@@ -18,7 +18,7 @@ use thiserror::Error;
 use crate::camera::Camera;
 use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
-use crate::fast::{tent, Tent, TentSetup};
+use crate::fast::{scan_tent_runs, tent, Tent, TentSetup};
 use crate::integrate::{integrate_band, integrate_segment_with, BandKernel};
 use crate::output::{Image, TileRow};
 use crate::raster::{
@@ -391,9 +391,17 @@ fn render_tile<M: ConvexCells + ?Sized>(
     let fused = accumulate;
     #[cfg(test)]
     let fused = accumulate && !FUSED_OFF.load(std::sync::atomic::Ordering::Relaxed);
-    if accumulate {
-        if let Some(b) = kernels.iter().position(Option::is_some) {
+    // The fast mode's tents compose like depth runs, as products of transmittances.
+    let product_runs = options.fast
+        && options.compositing == Compositing::FrontToBack
+        && tf.mode() == ColorMode::Constant;
+    #[cfg(test)]
+    let product_runs = product_runs && !FUSED_OFF.load(std::sync::atomic::Ordering::Relaxed);
+    if let Some(b) = kernels.iter().position(Option::is_some) {
+        if accumulate {
             buf.start_runs(b as u32, thr);
+        } else if product_runs {
+            buf.start_product_runs(b as u32, thr);
         }
     }
     let mut total = 0u64;
@@ -403,18 +411,6 @@ fn render_tile<M: ConvexCells + ?Sized>(
         };
         if let Err(SetupError::TooManyFaces(_)) = setup.prepare(mesh, values, c as usize, view) {
             return; // rejected by validate()
-        }
-        if options.fast {
-            if let Some(tet) = setup.small_tet() {
-                match tent(setup, &tet, view, tf, kernels) {
-                    TentSetup::Empty => return,
-                    TentSetup::Tent(t) => {
-                        total += scan_tent(&t, setup, rect, scan, buf, mode, thr);
-                        return;
-                    }
-                    TentSetup::Exact => {}
-                }
-            }
         }
         // The first band with a batch kernel that the cell's value range meets. Fragments
         // that lie inside it (in the paper scene, all but those crossing a band boundary)
@@ -430,15 +426,53 @@ fn render_tile<M: ConvexCells + ?Sized>(
             .zip(kernels)
             .position(|(b, k)| k.is_some() && b.range[0] <= hi && lo < b.range[1])
             .and_then(|k| Some((k, kernels[k].as_ref()?)));
+        // Whether that band is the only one the cell's values meet and the cell does not reach
+        // its upper end: then the cell's pieces are all of that band (below it, nothing).
+        let alone = kernel.is_some_and(|(band, kern)| {
+            hi < kern.range().1
+                && tf
+                    .bands()
+                    .iter()
+                    .enumerate()
+                    .all(|(b, r)| b == band || !(r.range[0] <= hi && lo < r.range[1]))
+        });
+        if options.fast {
+            if let Some(tet) = setup.small_tet() {
+                match tent(setup, &tet, view, tf, kernels) {
+                    TentSetup::Empty => return,
+                    TentSetup::Tent(t) => {
+                        match kernel {
+                            Some((band, _)) if product_runs && alone => {
+                                frags.count = 0;
+                                let band = band as u32;
+                                let runs = buf.runs_mut();
+                                let counts =
+                                    scan_tent_runs(&t, setup, rect, scan, band, runs, frags);
+                                total += counts.fragments;
+                                buf.live -= counts.terminated;
+                                let em1 = t.peak.transmittance[0] - 1.0;
+                                for q in 0..frags.count {
+                                    let p = frags.pixel[q] as usize;
+                                    if thr > 0.0 && !buf.is_live_with_run(p, thr) {
+                                        continue;
+                                    }
+                                    total += 1;
+                                    let piece = 1.0 + frags.length[q] * em1;
+                                    buf.add_product(p, band, piece, kernels, thr);
+                                    buf.end_fragment(p, thr);
+                                }
+                            }
+                            _ => total += scan_tent(&t, setup, rect, scan, buf, kernels, mode, thr),
+                        }
+                        return;
+                    }
+                    TentSetup::Exact => {}
+                }
+            }
+        }
         if let (true, Some((band, kern)), Some(tet)) = (fused, kernel, setup.small_tet()) {
-            // The band must be the only one the cell's values meet, and the cell must not
-            // reach its upper end (the fused kernel emits nothing below the band).
-            let alone = tf
-                .bands()
-                .iter()
-                .enumerate()
-                .all(|(b, r)| b == band || !(r.range[0] <= hi && lo < r.range[1]));
-            if alone && hi < kern.range().1 {
+            // The fused kernel emits nothing below the band, and only the band's pieces.
+            if alone {
                 // The fused kernel; the pixels it leaves go through the general path below.
                 frags.count = 0;
                 let runs = buf.runs_mut();
@@ -546,8 +580,8 @@ fn render_tile<M: ConvexCells + ?Sized>(
     total
 }
 
-/// Tests: turns the fused kernel off, so that its images can be compared with the general
-/// path's (which must give the same bits).
+/// Tests: turns the fused kernels off (the exact mode's depth runs and the fast mode's
+/// product runs), so that their images can be compared with the general path's.
 #[cfg(test)]
 pub(crate) static FUSED_OFF: std::sync::atomic::AtomicBool =
     std::sync::atomic::AtomicBool::new(false);
@@ -616,12 +650,14 @@ fn accumulate_fragment(
 
 /// Composites tent `t` ([`crate::fast`]) into the live pixels of `rect` it covers; returns the
 /// number of fragments.
+#[allow(clippy::too_many_arguments)]
 fn scan_tent(
     t: &Tent,
     setup: &CellSetup,
     rect: PixelRect,
     scan: &TileScan,
     buf: &mut TileBuffer,
+    kernels: &[Option<BandKernel>],
     mode: Compositing,
     thr: f64,
 ) -> u64 {
@@ -636,7 +672,8 @@ fn scan_tent(
         for i in x0..x1 {
             let w = t.weight(f64::from(i), jf);
             let p = row + (i - tile.x0) as usize;
-            if w > 0.0 && (thr <= 0.0 || buf.is_live(p, thr)) {
+            if w > 0.0 && (thr <= 0.0 || buf.is_live_with_run(p, thr)) {
+                buf.flush(p, kernels);
                 buf.add(p, &t.piece(w), mode);
                 buf.end_fragment(p, thr);
                 n += 1;

@@ -149,10 +149,7 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
             let cut = lo.simd_lt(v_band_lo) & v_band_lo.simd_lt(hi) & hi.simd_lt(v_band_hi);
             let handled = inside_band | cut | hi.simd_le(v_band_lo);
             let bands = &run_band[base..base + LANES];
-            let mut same_band = 0u32;
-            for (l, &b) in bands.iter().enumerate() {
-                same_band |= u32::from(b == band) << l;
-            }
+            let same_band = same_band(bands, band);
             if covered_bits & !(handled.to_bitmask() & same_band) != 0 {
                 let (len, f_in, f_out) = (len.to_array(), f_in.to_array(), f_out.to_array());
                 for l in 0..LANES {
@@ -199,7 +196,17 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
 
 /// Set bits of a lane mask (baseline x86-64 has no `popcnt`; its software fallback cost more
 /// than the rest of a group's bookkeeping).
-const ONES: [u8; 1 << LANES] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
+pub(crate) const ONES: [u8; 1 << LANES] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
+
+/// Bit `l` set where `bands[l] == band` (`bands` holds [`LANES`] entries).
+#[inline(always)]
+pub(crate) fn same_band(bands: &[u32], band: u32) -> u32 {
+    let mut b = [0u32; LANES];
+    b.copy_from_slice(bands);
+    wide::u32x4::new(b)
+        .simd_eq(wide::u32x4::splat(band))
+        .to_bitmask()
+}
 
 /// `LANES` values of `v` from `base`.
 #[inline(always)]
@@ -243,7 +250,7 @@ impl DepthKernel {
 
 /// [`CellSetup::row_span`] for a tetrahedron's four projected vertices and six vertex pairs,
 /// lane-parallel: the same candidates, the same minimum and maximum, the same columns.
-struct TetHull {
+pub(crate) struct TetHull {
     vx: V,
     vy: V,
     /// Pairs in two groups of lanes, padded with NaN rows, which never cross a row.
@@ -256,7 +263,7 @@ struct TetHull {
 impl TetHull {
     /// `None` unless the cell has four projected vertices (some vertex behind the eye leaves
     /// none).
-    fn new(setup: &CellSetup) -> Option<Self> {
+    pub fn new(setup: &CellSetup) -> Option<Self> {
         let (proj, pairs) = setup.hull();
         if proj.len() != 4 || pairs.len() > 2 * LANES {
             return None;
@@ -282,7 +289,7 @@ impl TetHull {
     }
 
     #[inline(always)]
-    fn row_span(&self, rect: PixelRect, j: u32) -> Option<(u32, u32)> {
+    pub fn row_span(&self, rect: PixelRect, j: u32) -> Option<(u32, u32)> {
         let y = V::splat(f64::from(j) + 0.5);
         let (inf, neg_inf) = (V::splat(f64::INFINITY), V::splat(f64::NEG_INFINITY));
         let on = self.vy.simd_eq(y);

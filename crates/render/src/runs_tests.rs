@@ -87,3 +87,45 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// The fast mode's product runs ([`crate::fast::scan_tent_runs`]) against compositing each
+    /// interpolated piece in turn: the same image up to rounding (the two are equal in exact
+    /// arithmetic, `I₁ + T₁I₂ = (C/σ)(1 − T₁T₂)`).
+    #[test]
+    fn fast_product_runs_match_piecewise_compositing(seed in any::<u64>(), two_bands in any::<bool>()) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let points: Vec<DVec3> = (0..300)
+            .map(|_| DVec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
+            .collect();
+        let mesh = tetcloud_delaunay::triangulate(points).unwrap().mesh;
+        let values: Vec<f64> = mesh.points.iter().map(|p| 1.2 * (-p.length_squared()).exp()).collect();
+        let eye = DVec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0))
+            .normalize_or(DVec3::X) * 4.0;
+        let cam = Camera::new(eye, DVec3::ZERO, DVec3::Z, Projection::Perspective { fov_y_degrees: 40.0 }, 60, 40).unwrap();
+        let order = PowerSort::new(&mesh).unwrap()
+            .order(&View::perspective(eye).unwrap(), SortDirection::FrontToBack).unwrap().cells;
+        let tf = transfer(two_bands);
+        let options = RenderOptions { fast: true, tile_size: 16, ..RenderOptions::default() };
+        let _guard = LOCK.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        FUSED_OFF.store(false, std::sync::atomic::Ordering::Relaxed);
+        let runs = render(&mesh, &values, &order, &cam, &tf, &options).unwrap();
+        FUSED_OFF.store(true, std::sync::atomic::Ordering::Relaxed);
+        let pieces = render(&mesh, &values, &order, &cam, &tf, &options);
+        FUSED_OFF.store(false, std::sync::atomic::Ordering::Relaxed);
+        let pieces = pieces.unwrap();
+        prop_assert!(runs.stats.fragments > 0);
+        for j in 0..40 {
+            for i in 0..60 {
+                let (a, b) = (runs.image.color(i, j), pieces.image.color(i, j));
+                let (ta, tb) = (runs.image.transmittance(i, j), pieces.image.transmittance(i, j));
+                for k in 0..3 {
+                    prop_assert!((a[k] - b[k]).abs() < 1e-12, "({}, {}): {:?} vs {:?}", i, j, a, b);
+                    prop_assert!((ta[k] - tb[k]).abs() < 1e-12, "({}, {}): {:?} vs {:?}", i, j, ta, tb);
+                }
+            }
+        }
+    }
+}
