@@ -111,6 +111,13 @@ fn main() {
         let t = Instant::now();
         let out = render(&mesh, &values, &order, &cam, &tf, &opts).unwrap();
         let s = t.elapsed().as_secs_f64();
+        if std::env::var("EACH").is_ok() {
+            eprintln!(
+                "frame {:.2} ms (tiles {:.2})",
+                s * 1e3,
+                out.stats.tiles_seconds * 1e3
+            );
+        }
         if s < best {
             best = s;
             best_setup = out.stats.setup_seconds;
