@@ -17,66 +17,70 @@
 //! boxes), vertex values, a front-to-back visibility order (however it was computed), a
 //! [`Camera`] and a [`TransferFunction`], and renders screen tiles in parallel.
 //!
-//! # Status
+//! # Modes
 //!
-//! * Exact mode only: the paper's faster approximate mode (interpolating `I` and `T` over
-//!   regions with the same front and back faces, §4) is not implemented.
-//! * Contour surfaces (§5–§6) are not rendered yet.
-//! * Performance: see "Performance" below.
+//! * **Exact** (default): every covered pixel's ray is clipped to every cell by the cell's face
+//!   planes and integrated analytically, piece by piece across band boundaries.
+//! * **Fast** ([`RenderOptions::fast`], `--fast`): the paper's approximate mode after Shirley &
+//!   Tuchman ([`fast`] module docs): each tetrahedron is integrated exactly only through its
+//!   thickest point, and `I` and `T` are interpolated linearly across its projection. Cells the
+//!   tent does not fit (not tetrahedra, a vertex behind the eye, degenerate projections) are
+//!   rendered exactly.
+//!
+//! Contour surfaces (§5–§6) are not rendered yet.
 //!
 //! # Performance
 //!
-//! Measured on 2 cores shared with other work (load average 3–5), so wall times are noisy
-//! upper bounds; instruction counts (`valgrind --tool=cachegrind --cache-sim=no` on
-//! `examples/frame_timing.rs`, one frame = `Ir(runs=1) − Ir(runs=0)`) are the stable measure.
+//! The common case — a tetrahedron seen from outside whose values meet one grey band, front
+//! to back with constant colours — runs through one fused pass ([`runs`]): scan conversion,
+//! integration and compositing in 4-lane `f64` vectors (`wide`, AVX2 in the default x86-64-v3
+//! build) over runs of adjacent pixels, with no compaction or scatter, adding optical depth
+//! to the pixels' pending runs. It gives bitwise the image of the general path (a property
+//! test renders random meshes and views both ways). Tile buffers are reused per worker and
+//! written straight into the image.
+//!
+//! Measured on the shared 2-core machine (wall times move by ±20% with the host's load, so
+//! instruction counts — `valgrind --tool=cachegrind` on `examples/frame_timing.rs`, one frame
+//! = `Ir(runs=1) − Ir(runs=0)` — are the stable measure):
 //!
 //! | paper scene: 17³ torus lattice, 24,568 tets (15,624 culled), 500², 3.23M fragments | before | now |
 //! |---|---|---|
-//! | instructions per frame (cachegrind) | 1,429M | 881M |
-//! | min wall time of 10 runs, 3 interleaved A/B pairs | 132–169 ms | 75–83 ms |
-//! | criterion mean (`benches/render.rs`, different load) | 185 ms | 65 ms |
+//! | instructions per frame, exact | 881M | 308M |
+//! | instructions per frame, `fast` | — | 222M |
+//! | min frame time of 20–30 runs, exact (`frame_timing paper`) | 43–59 ms | 16–22 ms |
+//! | `tetcloud render … --timings` `render:` line (order included, one cold frame), exact | 61–73 ms | 26–30 ms |
+//! | the same, `--fast` | — | 22–25 ms |
 //!
 //! | 1M-tet random Delaunay mesh (1,076,775 tets, 743k culled), 1024², 42M fragments | before | now |
 //! |---|---|---|
-//! | min wall time of 2–3 runs (`frame_timing big`) | 3.2 s | 0.58–0.94 s |
-//! | criterion mean (`TETCLOUD_BENCH_BIG=1`, 10 samples) | 3.6 s (earlier notes) | 1.37 s |
+//! | min frame time of 3 runs (`frame_timing big`), exact | 0.58–0.94 s | 0.37–0.40 s |
+//! | `render:` line of `tetcloud render` (order included) | — | 0.39–0.46 s |
 //!
-//! `tetcloud render data/torus_lattice.csv --scene examples/fig1a_torus.toml --threads 2
-//! --timings` (mixture colours, two bands, 3.9M fragments; order included): `render:`
-//! 0.197–0.220 s before, 0.134–0.178 s now (3 interleaved pairs), identical PNG. Mixture mode
-//! cannot use depth runs (each piece has its own average colour), and two bands split more
-//! fragments, so this scene gains less; `integrate_band`/`integrate_segment` on the split and
-//! second-band fragments are ~20% of its profile.
+//! That is 150–200 M fragments/s on the paper scene and 110–125 M/s at 1M tets (2 threads).
+//! Where the paper scene's frame goes (perf, 40 frames with their orders): the fused kernel
+//! 54%, the visibility order ~12%, per-cell setup (face planes, field, hull) 12%, page faults
+//! and the copy of tiles into the freshly allocated image 10%, the final `expm1` per pixel 6%.
 //!
-//! Where the time went, and what changed:
+//! The fast mode's error against the exact mode (linear premultiplied RGBA, ×255): paper
+//! scene max 9.3, RMSE 1.31 (cells ~20 px wide; the jagged silhouettes of cells straddling
+//! the band boundary are the visible part); 1M-tet scene max 2.4, RMSE 0.36. It saves 28% of
+//! the instructions on the paper scene; on the 1M-tet scene, whose cells cover ~3 pixels per
+//! row, the per-cell tent setup eats the gain and both modes take the same time.
 //!
-//! * `expm1` (libm, 17%) → [`integrate`]'s branch-free `expm1_nonpositive`; and front to back
-//!   with constant colours, pieces of one grey band only add optical depth per pixel
-//!   ("depth runs", [`composite`]), so the paper scene needs about one `expm1` per pixel
-//!   rather than per fragment.
-//! * Pixel loop: rows on these meshes are ~3.5 pixels wide (~1.07M rows per frame), so
-//!   per-row and per-face overheads dominated; tetrahedra now take one fixed-size pass per
-//!   pixel, hull-edge slopes are precomputed per cell, `k_ij` per tile, and spans use no libm
-//!   `ceil`/`floor` ([`raster`]).
-//! * Per-cell setup: one `CellSetup` per tile reused in place (it is ~2 KB; zeroing and copying
-//!   it per cell showed up as `memset`/`memcpy`); tiles of 64 px halve the cell–tile pairs.
-//!
-//! Still scalar f64 in the pixel pass (~90 instructions per scanned pixel): f32 would break
-//! the seam test's 1e-9 (τ differences telescope, but an f32 τ is off by ~1e-7 relative),
-//! and vectorizing along rows of 3–4 pixels lost to loop overheads (tried: a fused
-//! per-row integrate-and-composite pass measured 1,415M vs 1,286M Ir). Left to do: vectorize
-//! across pixels of several rows (or of the cell's whole rectangle) with a mask, cache cell
-//! setups across tiles compactly (setup is ~20% of the 1M-tet frame), parallel binning.
+//! Still open: the pixel pass is `f64` with two divisions per lane (`f32` lanes would break the
+//! seam tests' 1e-9: τ differences telescope only in `f64`); per-cell setups are recomputed in
+//! every tile a cell overlaps (about twice per cell here); the image is a fresh 48 B/pixel
+//! allocation per frame.
 
 pub mod camera;
 pub mod cells;
 pub mod composite;
-mod fast;
+pub mod fast;
 pub mod frame;
 pub mod integrate;
 pub mod output;
 pub mod raster;
-mod runs;
+pub mod runs;
 #[cfg(test)]
 mod runs_tests;
 pub mod slicing;

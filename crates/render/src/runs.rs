@@ -1,17 +1,18 @@
-//! The fused kernel of the common case: a tetrahedron seen from outside, with its whole value
-//! range inside one grey band, composited front to back with constant colours.
+//! The fused kernel of the common case: a tetrahedron seen from outside whose value range
+//! meets one grey band only (and stays below its upper end), composited front to back with
+//! constant colours.
 //!
 //! Such a cell only adds optical depth to the pixels' pending runs ([`crate::composite`]), so
 //! scan conversion, integration and compositing fuse into one pass over each row, in groups of
-//! [`LANES`] adjacent pixels with masks instead of branches: the entry and exit planes, the
+//! four adjacent pixels with masks instead of branches: the entry and exit planes, the
 //! reciprocals, the length and `f` at both ends, the band's depth, the liveness test and the
 //! add all run lane-parallel on contiguous pixels, with no compaction and no scatter, so the
-//! compiler turns each group into a few vector instructions (AVX2 where the CPU has it, see
-//! [`crate::simd`]). Every lane's arithmetic is exactly that of [`crate::raster`]'s per-pixel
-//! path and of [`BandKernel::depth`], in the same order, so the image is bitwise the one the
+//! compiler turns each group into a few vector instructions (256-bit AVX in the default
+//! x86-64-v3 build). Every lane's arithmetic is exactly that of [`crate::raster`]'s per-pixel
+//! path and of the band kernel's depth, in the same order, so the image is bitwise the one the
 //! general path gives.
 //!
-//! A group goes to the general path instead ([`Fragments`], handled by the caller) when one of
+//! A group goes to the general path instead (handed back to the caller as fragments) when one of
 //! its covered pixels has no pending run of this band (another band's must be flushed first)
 //! or when `f` leaves the band at its upper end. Below the band nothing is emitted (the caller
 //! makes sure no other band meets the cell's value range), so a piece crossing the band's
