@@ -50,8 +50,6 @@ pub(crate) struct TileBuffer {
     run_depth: Vec<f64>,
     /// The run depth beyond which the pixel is terminated.
     run_limit: Vec<f64>,
-    /// Runs hold transmittance products instead of depths ([`TileBuffer::start_product_runs`]).
-    product: bool,
 }
 
 /// No pending run.
@@ -74,7 +72,6 @@ impl TileBuffer {
             run_band: Vec::new(),
             run_depth: Vec::new(),
             run_limit: Vec::new(),
-            product: false,
         };
         buf.reset(n);
         buf
@@ -94,7 +91,6 @@ impl TileBuffer {
         self.run_depth.resize(n + LANES, 0.0);
         self.run_limit.clear();
         self.run_limit.resize(n + LANES, 0.0);
-        self.product = false;
     }
 
     /// Starts an empty run of `band` at every pixel (front to back, before any cell), with
@@ -110,20 +106,6 @@ impl TileBuffer {
         self.run_band[..n].fill(band);
         self.run_depth[..n].fill(0.0);
         self.run_limit[..n].fill(limit);
-    }
-
-    /// Starts an empty *product* run of `band` at every pixel: the runs of this tile then
-    /// hold the product of their pieces' transmittances, for pieces whose light is
-    /// `(C/σ)(1 − T)` (the interpolated pieces of [`crate::fast`]), which compose as
-    /// `I₁ + T₁I₂ = (C/σ)(1 − T₁T₂)`. The pixel is terminated once the product falls below
-    /// `threshold / max_c T_acc,c`. Only [`crate::fast`]'s kernel adds to these runs; every
-    /// other piece flushes them first.
-    pub fn start_product_runs(&mut self, band: u32, threshold: f64) {
-        let n = self.color.len();
-        self.product = true;
-        self.run_band[..n].fill(band);
-        self.run_depth[..n].fill(1.0);
-        self.run_limit[..n].fill(threshold.max(0.0));
     }
 
     /// The pending runs, for the fused kernel ([`crate::runs`]); each array has
@@ -142,8 +124,6 @@ impl TileBuffer {
     pub fn is_live_with_run(&self, p: usize, threshold: f64) -> bool {
         if self.run_band[p] == NONE {
             self.is_live(p, threshold)
-        } else if self.product {
-            self.run_depth[p] >= self.run_limit[p]
         } else {
             self.run_depth[p] <= self.run_limit[p]
         }
@@ -161,7 +141,6 @@ impl TileBuffer {
         kernels: &[Option<BandKernel>],
         threshold: f64,
     ) {
-        debug_assert!(!self.product, "a depth added to product runs");
         if self.run_band[p] != band {
             self.flush(p, kernels);
             self.run_band[p] = band;
@@ -174,29 +153,6 @@ impl TileBuffer {
             };
         }
         self.run_depth[p] += depth;
-    }
-
-    /// Multiplies a piece of transmittance `t` (and light `(C/σ)(1 − t)`) of grey band `band`
-    /// into pixel `p`'s product run, flushing a run of another band first (tiles started with
-    /// [`TileBuffer::start_product_runs`] only); call [`TileBuffer::end_fragment`] after.
-    #[inline]
-    pub fn add_product(
-        &mut self,
-        p: usize,
-        band: u32,
-        t: f64,
-        kernels: &[Option<BandKernel>],
-        threshold: f64,
-    ) {
-        debug_assert!(self.product, "a product added to depth runs");
-        if self.run_band[p] != band {
-            self.flush(p, kernels);
-            self.run_band[p] = band;
-            self.run_depth[p] = 1.0;
-            let acc = self.trans[p];
-            self.run_limit[p] = threshold.max(0.0) / acc[0].max(acc[1]).max(acc[2]);
-        }
-        self.run_depth[p] *= t;
     }
 
     /// Ends the work on a live pixel `p` for one cell: counts it as terminated if it is no
@@ -219,14 +175,10 @@ impl TileBuffer {
         let Some(kern) = &kernels[b as usize] else {
             return;
         };
-        let em1 = if self.product {
-            self.run_depth[p] - 1.0
-        } else {
-            expm1_nonpositive(-self.run_depth[p])
-        };
-        if em1 == 0.0 {
+        if self.run_depth[p] == 0.0 {
             return; // composites to exactly nothing (e.g. the runs of start_runs)
         }
+        let em1 = expm1_nonpositive(-self.run_depth[p]);
         let k = -em1 * kern.inv_sigma();
         let color = kern.color();
         let (c, t) = (&mut self.color[p], &mut self.trans[p]);

@@ -4,20 +4,28 @@
 //! front and back faces project. Each has one vertex where the tetrahedron is thickest, the
 //! *thick point* `P` (an inner projected vertex, or the crossing of two projected edges), and
 //! its other vertices on the silhouette, where the thickness is zero. The paper's faster mode
-//! integrates the ray exactly only through `P`, giving `I_P` and `T_P`, and interpolates
-//! linearly across each triangle towards `I = 0`, `T = 1` at the silhouette, as graphics
-//! hardware interpolates colours.
+//! integrates the ray exactly only through `P` and interpolates linearly across each triangle
+//! towards the silhouette, as graphics hardware interpolates colours.
 //!
 //! Over a convex silhouette with `P` inside, that piecewise-linear interpolant is the tent
 //! `w(q) = min_e E_e(q)`, where `E_e` is the affine function that is 0 on silhouette edge `e`
-//! and 1 at `P`; each pixel then takes `I = w·I_P` and `T = 1 − w·(1 − T_P)`. So a pixel costs
-//! three or four affine evaluations and a minimum: no face planes, no reciprocals, no `exp`.
-//! The tent is 0 on the silhouette, so pixels on edges that adjacent cells share contribute
-//! nothing twice: no fill rule is needed.
+//! and 1 at `P`. So a pixel costs three or four affine evaluations and a minimum: no face
+//! planes, no reciprocals. The tent is 0 on the silhouette, so pixels on edges that adjacent
+//! cells share contribute nothing twice: no fill rule is needed. What is interpolated:
 //!
-//! Cells this does not fit — not tetrahedra, a vertex behind the eye, or a projection too
-//! degenerate to classify exactly — are rendered exactly instead. The error against the exact
-//! mode is measured in the crate docs.
+//! * in a grey band with constant colour (the common case), the optical depth,
+//!   `D = w·D_P`, which joins the pixels' depth runs ([`crate::composite`]): one `exp` per
+//!   pixel at the end, none per cell. This is Stein, Becker & Max's (1994) refinement of
+//!   Shirley–Tuchman (interpolate the thickness, exponentiate per pixel): exact for constant
+//!   density in orthographic views, where the thickness is linear over each triangle;
+//! * otherwise (coloured σ, the mixture option, back-to-front compositing), `I` and `T`
+//!   themselves, as Shirley and Tuchman did: `I = w·I_P`, `T = 1 − w·(1 − T_P)`.
+//!
+//! Cells whose values cross a transfer-function break are rendered exactly: there the density
+//! or colour changes inside the cell, which no interpolation from one ray can follow (the
+//! paper slices them at the break first). So are cells the tent does not fit — not
+//! tetrahedra, a vertex behind the eye, a projection too degenerate to classify exactly. The
+//! error against the exact mode is measured in the crate docs.
 
 use tetcloud_geom::predicates::orient2d;
 use tetcloud_geom::Orientation;
@@ -39,6 +47,8 @@ pub(crate) struct Tent {
     pub n_edges: usize,
     /// The exact piece through the thick point.
     pub peak: Segment,
+    /// That ray's world length inside the cell and `f` at its entry and exit.
+    pub peak_ray: (f64, f64, f64),
 }
 
 /// How a cell is drawn in the approximate mode.
@@ -47,8 +57,6 @@ pub(crate) enum TentSetup {
     Tent(Tent),
     /// Exactly (the tent does not apply).
     Exact,
-    /// Not at all: the ray through the thick point sees nothing, so no ray does.
-    Empty,
 }
 
 /// The tent of the tetrahedron of `setup` (whose [`CellSetup::small_tet`] is `tet`).
@@ -123,16 +131,13 @@ pub(crate) fn tent(
         };
     }
     let Some((len, f_in, f_out)) = ray_through(tet, view, peak) else {
-        return TentSetup::Empty;
+        return TentSetup::Exact;
     };
-    let seg = integrate_segment_with(tf, kernels, len, f_in, f_out);
-    if seg == Segment::EMPTY {
-        return TentSetup::Empty;
-    }
     TentSetup::Tent(Tent {
         edges,
         n_edges,
-        peak: seg,
+        peak: integrate_segment_with(tf, kernels, len, f_in, f_out),
+        peak_ray: (len, f_in, f_out),
     })
 }
 
@@ -183,7 +188,7 @@ impl Tent {
         w.max(0.0)
     }
 
-    /// The interpolated piece at weight `w`.
+    /// The interpolated piece at weight `w` (Shirley–Tuchman's `I` and `T`).
     #[inline(always)]
     pub fn piece(&self, w: f64) -> Segment {
         let (i, t) = (self.peak.emitted, self.peak.transmittance);
@@ -198,13 +203,14 @@ impl Tent {
     }
 }
 
-/// Multiplies tent `t`'s pieces into the product runs ([`crate::composite::TileBuffer::
-/// start_product_runs`]) of band `band` at the live pixels of `rect` it covers, in groups of
-/// [`LANES`] pixels: `T = 1 + w·(T_P − 1)` per pixel. The tent's peak must be a piece of that
-/// grey band alone (its light `(C/σ)(1 − T_P)`). Covered pixels whose run is of another band
-/// are appended to `rest` (pixel, and the weight in `length`) for the caller.
-pub(crate) fn scan_tent_runs(
+/// Adds tent `t`'s interpolated optical depth `w·D_P` (`depth_peak`, of grey band `band`) to
+/// the pending depth runs ([`crate::composite`]) of the live pixels of `rect` it covers, in
+/// groups of [`LANES`] pixels. Covered pixels whose run is of another band are appended to
+/// `rest` (pixel, and the weight in `length`) for the caller.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn scan_tent_depths(
     t: &Tent,
+    depth_peak: f64,
     setup: &CellSetup,
     rect: PixelRect,
     scan: &TileScan,
@@ -214,13 +220,13 @@ pub(crate) fn scan_tent_runs(
 ) -> RunCounts {
     let RunsMut {
         band: run_band,
-        depth: run_product,
+        depth: run_depth,
         limit: run_limit,
     } = runs;
     let tile = scan.rect;
     let mut counts = RunCounts::default();
     let mut n_rest = rest.count;
-    let em1 = V::splat(t.peak.transmittance[0] - 1.0);
+    let d_peak = V::splat(depth_peak);
     let hull = TetHull::new(setup);
     let lane = V::new([0.0, 1.0, 2.0, 3.0]);
     let n = t.n_edges;
@@ -259,9 +265,7 @@ pub(crate) fn scan_tent_runs(
             if covered_bits == 0 {
                 continue;
             }
-            let bands = &run_band[base..base + LANES];
-            let same_band = same_band(bands, band);
-            if covered_bits & !same_band != 0 {
+            if covered_bits & !same_band(&run_band[base..base + LANES], band) != 0 {
                 let w = w.to_array();
                 for (l, &wl) in w.iter().enumerate() {
                     if covered_bits & (1 << l) != 0 {
@@ -273,16 +277,16 @@ pub(crate) fn scan_tent_runs(
                 continue;
             }
             let mut old = [0.0; LANES];
-            old.copy_from_slice(&run_product[base..base + LANES]);
+            old.copy_from_slice(&run_depth[base..base + LANES]);
             let old = V::new(old);
             let mut limit = [0.0; LANES];
             limit.copy_from_slice(&run_limit[base..base + LANES]);
             let limit = V::new(limit);
-            let take = covered & old.simd_ge(limit);
-            let new = old * take.select(V::ONE + w * em1, V::ONE);
-            run_product[base..base + LANES].copy_from_slice(&new.to_array());
+            let take = covered & old.simd_le(limit);
+            let new = old + take.select(w * d_peak, V::ZERO);
+            run_depth[base..base + LANES].copy_from_slice(&new.to_array());
             let took = take.to_bitmask();
-            let ended = took & !new.simd_ge(limit).to_bitmask();
+            let ended = took & !new.simd_le(limit).to_bitmask();
             counts.fragments += u64::from(ONES[took as usize]);
             counts.terminated += usize::from(ONES[ended as usize]);
         }

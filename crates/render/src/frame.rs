@@ -18,7 +18,7 @@ use thiserror::Error;
 use crate::camera::Camera;
 use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
-use crate::fast::{scan_tent_runs, tent, Tent, TentSetup};
+use crate::fast::{scan_tent_depths, tent, Tent, TentSetup};
 use crate::integrate::{integrate_band, integrate_segment_with, BandKernel};
 use crate::output::{Image, TileRow};
 use crate::raster::{
@@ -378,9 +378,8 @@ fn render_tile<M: ConvexCells + ?Sized>(
         scratch.resize(npix, 0.0);
     }
     // Depth runs (see TileBuffer): front to back with constant band colours.
-    let accumulate = options.compositing == Compositing::FrontToBack
-        && tf.mode() == ColorMode::Constant
-        && !options.fast;
+    let accumulate =
+        options.compositing == Compositing::FrontToBack && tf.mode() == ColorMode::Constant;
     let mode = options.compositing;
     let thr = match mode {
         Compositing::FrontToBack => options.termination,
@@ -391,17 +390,9 @@ fn render_tile<M: ConvexCells + ?Sized>(
     let fused = accumulate;
     #[cfg(test)]
     let fused = accumulate && !FUSED_OFF.load(std::sync::atomic::Ordering::Relaxed);
-    // The fast mode's tents compose like depth runs, as products of transmittances.
-    let product_runs = options.fast
-        && options.compositing == Compositing::FrontToBack
-        && tf.mode() == ColorMode::Constant;
-    #[cfg(test)]
-    let product_runs = product_runs && !FUSED_OFF.load(std::sync::atomic::Ordering::Relaxed);
-    if let Some(b) = kernels.iter().position(Option::is_some) {
-        if accumulate {
+    if accumulate {
+        if let Some(b) = kernels.iter().position(Option::is_some) {
             buf.start_runs(b as u32, thr);
-        } else if product_runs {
-            buf.start_product_runs(b as u32, thr);
         }
     }
     let mut total = 0u64;
@@ -436,38 +427,40 @@ fn render_tile<M: ConvexCells + ?Sized>(
                     .enumerate()
                     .all(|(b, r)| b == band || !(r.range[0] <= hi && lo < r.range[1]))
         });
-        if options.fast {
-            if let Some(tet) = setup.small_tet() {
-                match tent(setup, &tet, view, tf, kernels) {
-                    TentSetup::Empty => return,
-                    TentSetup::Tent(t) => {
-                        match kernel {
-                            Some((band, _)) if product_runs && alone => {
-                                frags.count = 0;
-                                let band = band as u32;
-                                let runs = buf.runs_mut();
-                                let counts =
-                                    scan_tent_runs(&t, setup, rect, scan, band, runs, frags);
-                                total += counts.fragments;
-                                buf.live -= counts.terminated;
-                                let em1 = t.peak.transmittance[0] - 1.0;
-                                for q in 0..frags.count {
-                                    let p = frags.pixel[q] as usize;
-                                    if thr > 0.0 && !buf.is_live_with_run(p, thr) {
-                                        continue;
-                                    }
-                                    total += 1;
-                                    let piece = 1.0 + frags.length[q] * em1;
-                                    buf.add_product(p, band, piece, kernels, thr);
-                                    buf.end_fragment(p, thr);
-                                }
+        // The fast mode's tents, for cells whose values stay inside one band: across a
+        // break the density or colour changes within the cell, which interpolation from
+        // one ray cannot follow, so those cells are rendered exactly.
+        let homogeneous = tf
+            .band_index(lo)
+            .is_some_and(|b| hi < tf.bands()[b].range[1]);
+        if let (true, true, Some(tet)) = (options.fast, homogeneous, setup.small_tet()) {
+            if let TentSetup::Tent(t) = tent(setup, &tet, view, tf, kernels) {
+                match kernel {
+                    Some((band, kern)) if accumulate => {
+                        // Grey band, constant colour: the optical depth is interpolated and
+                        // joins the pixels' depth runs.
+                        let (len, f_in, f_out) = t.peak_ray;
+                        let depth = kern.depth(len, f_in, f_out);
+                        frags.count = 0;
+                        let band = band as u32;
+                        let runs = buf.runs_mut();
+                        let counts =
+                            scan_tent_depths(&t, depth, setup, rect, scan, band, runs, frags);
+                        total += counts.fragments;
+                        buf.live -= counts.terminated;
+                        for q in 0..frags.count {
+                            let p = frags.pixel[q] as usize;
+                            if thr > 0.0 && !buf.is_live_with_run(p, thr) {
+                                continue;
                             }
-                            _ => total += scan_tent(&t, setup, rect, scan, buf, kernels, mode, thr),
+                            total += 1;
+                            buf.add_depth(p, band, frags.length[q] * depth, kernels, thr);
+                            buf.end_fragment(p, thr);
                         }
-                        return;
                     }
-                    TentSetup::Exact => {}
+                    _ => total += scan_tent(&t, setup, rect, scan, buf, kernels, mode, thr),
                 }
+                return;
             }
         }
         if let (true, Some((band, kern)), Some(tet)) = (fused, kernel, setup.small_tet()) {
@@ -580,8 +573,8 @@ fn render_tile<M: ConvexCells + ?Sized>(
     total
 }
 
-/// Tests: turns the fused kernels off (the exact mode's depth runs and the fast mode's
-/// product runs), so that their images can be compared with the general path's.
+/// Tests: turns the exact mode's fused kernel off, so that its images can be compared with
+/// the general path's (which must give the same bits).
 #[cfg(test)]
 pub(crate) static FUSED_OFF: std::sync::atomic::AtomicBool =
     std::sync::atomic::AtomicBool::new(false);

@@ -22,10 +22,11 @@
 //! * **Exact** (default): every covered pixel's ray is clipped to every cell by the cell's face
 //!   planes and integrated analytically, piece by piece across band boundaries.
 //! * **Fast** ([`RenderOptions::fast`], `--fast`): the paper's approximate mode after Shirley &
-//!   Tuchman ([`fast`] module docs): each tetrahedron is integrated exactly only through its
-//!   thickest point, and `I` and `T` are interpolated linearly across its projection. Cells the
-//!   tent does not fit (not tetrahedra, a vertex behind the eye, degenerate projections) are
-//!   rendered exactly.
+//!   Tuchman ([`fast`] module docs): a tetrahedron whose values stay inside one band is
+//!   integrated exactly only through its thickest point, and the optical depth (grey bands,
+//!   constant colour) or `I` and `T` (otherwise) are interpolated across its projection.
+//!   Cells across a band break, cells with a vertex behind the eye, hexahedra and degenerate
+//!   projections are rendered exactly.
 //!
 //! Contour surfaces (§5–§6) are not rendered yet.
 //!
@@ -46,10 +47,10 @@
 //! | paper scene: 17³ torus lattice, 24,568 tets (15,624 culled), 500², 3.23M fragments | before | now |
 //! |---|---|---|
 //! | instructions per frame, exact | 881M | 308M |
-//! | instructions per frame, `fast` | — | 222M |
+//! | instructions per frame, `fast` | — | 273M |
 //! | min frame time of 20–30 runs, exact (`frame_timing paper`) | 43–59 ms | 16–22 ms |
 //! | `tetcloud render … --timings` `render:` line (order included, one cold frame), exact | 61–73 ms | 26–30 ms |
-//! | the same, `--fast` | — | 22–25 ms |
+//! | the same, `--fast` | — | 24–28 ms |
 //!
 //! | 1M-tet random Delaunay mesh (1,076,775 tets, 743k culled), 1024², 42M fragments | before | now |
 //! |---|---|---|
@@ -62,10 +63,13 @@
 //! and the copy of tiles into the freshly allocated image 10%, the final `expm1` per pixel 6%.
 //!
 //! The fast mode's error against the exact mode (linear premultiplied RGBA, ×255): paper
-//! scene max 9.3, RMSE 1.31 (cells ~20 px wide; the jagged silhouettes of cells straddling
-//! the band boundary are the visible part); 1M-tet scene max 2.4, RMSE 0.36. It saves 28% of
-//! the instructions on the paper scene; on the 1M-tet scene, whose cells cover ~3 pixels per
-//! row, the per-cell tent setup eats the gain and both modes take the same time.
+//! scene max 10.0, RMSE 0.83 (cells ~20 px wide); 1M-tet scene max 2.3, RMSE 0.18. It saves
+//! only 10% of the instructions on the paper scene: about half of its drawn cells cross the
+//! band's lower break and are rendered exactly, and the exact path is already one fused
+//! pass. On the 1M-tet scene (cells ~3 pixels per row) both modes take the same time. An
+//! earlier version gave every cell a tent, breaks included: 28% fewer instructions, but RMSE
+//! 1.3, jagged cell silhouettes along the band boundary and holes where the thick ray saw no
+//! density.
 //!
 //! Still open: the pixel pass is `f64` with two divisions per lane (`f32` lanes would break the
 //! seam tests' 1e-9: τ differences telescope only in `f64`); per-cell setups are recomputed in

@@ -66,8 +66,8 @@ fn errors(a: &Image, b: &Image) -> (f64, f64) {
 }
 
 /// The paper's torus on a coarse 9³ lattice (cells ~15 px wide), one band. Measured when
-/// this test was written: max 16.0/255, RMSE 2.57/255 in perspective, 12.6 and 2.66 in
-/// orthographic (the 17³ paper scene at 500²: 9.3 and 1.31, README). The bounds are those
+/// this test was written: max 15.8/255, RMSE 1.78/255 in perspective, 18.9 and 1.95 in
+/// orthographic (the 17³ paper scene at 500²: 10.0 and 0.83, README). The bounds are those
 /// numbers with 50% headroom, to catch a broken tent rather than to grade the method; and the
 /// two modes must differ (the fast one is an approximation).
 #[test]
@@ -93,15 +93,14 @@ fn fast_mode_is_close_to_exact_on_the_torus() {
             rmse * 255.0
         );
         assert!(max > 1e-6, "the approximation should differ somewhere");
-        assert!(max * 255.0 < 24.0 && rmse * 255.0 < 4.0, "{max} {rmse}");
+        assert!(max * 255.0 < 28.0 && rmse * 255.0 < 3.0, "{max} {rmse}");
     }
 }
 
-/// The three-band test transfer function (dense, per-channel σ, band splits inside cells),
-/// constant and mixture colours: the thick point's exact piece carries the splits, and the
-/// error stays bounded. Measured: max 65.5 and 67.2/255, RMSE 7.0 and 7.1/255 (a coarse mesh
-/// and an opaque transfer function are the approximation's worst case); bounds with 50%
-/// headroom.
+/// The three-band test transfer function (dense, per-channel σ in one band, breaks inside
+/// many cells), constant and mixture colours: cells across breaks are exact, the others
+/// interpolate `I` and `T` (or the depth), and the error stays bounded. Measured: max 6.0 and
+/// 8.9/255, RMSE 0.41 and 0.52/255; bounds with 50% headroom.
 #[test]
 fn fast_mode_with_several_bands_and_coloured_sigma() {
     let mesh = kuhn_mesh(6, -1.0, 1.0, 0.2, 7);
@@ -120,61 +119,70 @@ fn fast_mode_with_several_bands_and_coloured_sigma() {
             max * 255.0,
             rmse * 255.0
         );
-        assert!(max * 255.0 < 100.0 && rmse * 255.0 < 10.5, "{max} {rmse}");
+        assert!(max > 1e-6, "the approximation should differ somewhere");
+        assert!(max * 255.0 < 13.5 && rmse * 255.0 < 0.8, "{max} {rmse}");
     }
 }
 
-/// In an optically thin medium `1 − e^{−D} ≈ D`, and in orthographic views the thickness is
-/// exactly linear over each tent triangle, so the fast mode matches the exact one to
-/// `O(D²)`: here `D ≤ 3e-4`, and every pixel's alpha agrees to 1e-3 relative. This pins the
-/// tent geometry (thick points, weights, coverage) and shows there are no seams: a constant
-/// field on a cube, so each pixel's alpha is also the analytic `1 − e^{−sρL}`.
+/// A constant field on a cube in orthographic views, where the thickness is exactly linear
+/// over each tent triangle: interpolating the optical depth (grey band, constant colour) is
+/// then exact, so every pixel's alpha is the analytic `1 − e^{−sρL}` to 1e-9, as in the exact
+/// mode's seam test — no seams, no gaps, no double counting along shared edges. Shirley and
+/// Tuchman's interpolation of `I` and `T` (forced here by the mixture option) is exact only to
+/// first order, `1 − e^{−D} ≈ D`: in a thin medium (`D ≤ 3e-4`) it agrees to 1e-3 relative.
 #[test]
-fn thin_medium_orthographic_is_exact_to_first_order_and_seamless() {
+fn constant_cube_orthographic_is_exact_and_seamless() {
     let mesh = kuhn_mesh(4, -1.0, 1.0, 0.15, 21);
     let values = vec![0.5; mesh.points.len()];
-    let s = 1e-4;
-    let tf = TransferFunction::new(
-        vec![Band::new([0.0, 1.0], [1.0, 1.0, 1.0], [1.0, 1.0])],
-        s,
-        ColorMode::Constant,
-    )
-    .unwrap();
-    for eye in [DVec3::new(2.0, -3.0, 2.5), DVec3::new(-1.0, 0.4, 3.0)] {
-        let c = cam(eye, None, 64);
-        let (fast, exact) = both(&mesh, &values, &c, &tf);
-        let mut covered = 0;
-        for j in 0..c.height {
-            for i in 0..c.width {
-                let (o, d) = c.ray(i, j);
-                let len = ray_box(o, d, DVec3::splat(-1.0), DVec3::splat(1.0))
-                    .map_or(0.0, |(a, b)| b - a);
-                let analytic = -(-s * len).exp_m1();
-                let (af, ae) = (fast.alpha(i, j), exact.alpha(i, j));
-                assert!(
-                    (ae - analytic).abs() <= 1e-9 + 1e-9 * analytic,
-                    "exact {ae} vs {analytic}"
-                );
-                assert!(
-                    (af - analytic).abs() <= 1e-3 * analytic + 1e-12,
-                    "pixel ({i}, {j}): fast {af}, analytic {analytic}"
-                );
-                covered += usize::from(analytic > 0.0);
+    for (s, mode, tol) in [
+        (0.8, ColorMode::Constant, 1e-9),
+        (1e-4, ColorMode::Mixture, 1e-3),
+    ] {
+        let tf = TransferFunction::new(
+            vec![Band::new([0.0, 1.0], [1.0, 1.0, 1.0], [1.0, 1.0])],
+            s,
+            mode,
+        )
+        .unwrap();
+        for eye in [DVec3::new(2.0, -3.0, 2.5), DVec3::new(-1.0, 0.4, 3.0)] {
+            let c = cam(eye, None, 64);
+            let (fast, exact) = both(&mesh, &values, &c, &tf);
+            let mut covered = 0;
+            for j in 0..c.height {
+                for i in 0..c.width {
+                    let (o, d) = c.ray(i, j);
+                    let len = ray_box(o, d, DVec3::splat(-1.0), DVec3::splat(1.0))
+                        .map_or(0.0, |(a, b)| b - a);
+                    let analytic = -(-s * len).exp_m1();
+                    let (af, ae) = (fast.alpha(i, j), exact.alpha(i, j));
+                    assert!((ae - analytic).abs() <= 1e-9, "exact {ae} vs {analytic}");
+                    assert!(
+                        (af - analytic).abs() <= tol * analytic + 1e-12,
+                        "{mode:?} pixel ({i}, {j}): fast {af}, analytic {analytic}"
+                    );
+                    covered += usize::from(analytic > 0.0);
+                }
             }
+            assert!(covered > 1000);
         }
-        assert!(covered > 1000);
     }
 }
 
 /// With the eye inside the mesh, cells that contain it or reach behind it are rendered
-/// exactly; the image stays finite and bounded by the exact one. Measured: max 47.7/255, RMSE
-/// 10.9/255 (cells next to the eye are huge on screen, where screen-space interpolation is
-/// worst); bounds with 50% headroom.
+/// exactly and the others by their tents (one band over all values, so every cell is
+/// homogeneous); the image stays finite and bounded by the exact one. Measured: max 25.2/255,
+/// RMSE 7.8/255 — the cells next to the eye are huge on screen, where interpolating in
+/// screen space is worst; bounds with 50% headroom.
 #[test]
 fn eye_inside_falls_back_to_exact_cells() {
     let mesh = kuhn_mesh(5, -1.0, 1.0, 0.2, 5);
     let values: Vec<f64> = mesh.points.iter().map(|&p| torus(p)).collect();
-    let tf = test_tf(ColorMode::Constant);
+    let tf = TransferFunction::new(
+        vec![Band::new([0.0, 1.01], [1.0, 0.6, 0.25], [0.2, 1.0])],
+        2.0,
+        ColorMode::Constant,
+    )
+    .unwrap();
     let mut c = cam(DVec3::new(0.05, -0.1, 0.2), Some(80.0), 64);
     c.target = DVec3::new(1.0, 0.4, 0.1);
     let (fast, exact) = both(&mesh, &values, &c, &tf);
@@ -184,5 +192,6 @@ fn eye_inside_falls_back_to_exact_cells() {
         max * 255.0,
         rmse * 255.0
     );
-    assert!(max * 255.0 < 72.0 && rmse * 255.0 < 16.5, "{max} {rmse}");
+    assert!(max > 1e-6, "the approximation should differ somewhere");
+    assert!(max * 255.0 < 38.0 && rmse * 255.0 < 11.7, "{max} {rmse}");
 }
