@@ -550,33 +550,47 @@ impl<'m> PowerSort<'m> {
             }
         }
         let mut repaired = 0;
+        // One set of buffers for all intervals: lattices have thousands of tiny ones, where
+        // allocating per interval cost more than the reordering.
+        let mut scratch = RepairScratch::default();
         for &(lo, hi) in &merged {
             let range = lo as usize..hi as usize + 1;
             repaired += range.len();
-            let new = self.reorder_interval(&cells[range.clone()], lo, &position, view)?;
-            cells[range].copy_from_slice(&new);
+            self.reorder_interval(&cells[range.clone()], lo, &position, view, &mut scratch)?;
+            cells[range].copy_from_slice(&scratch.out);
         }
         Ok((merged.len(), repaired))
     }
 
     /// Kahn's algorithm on the exact constraints among `cells` (the positions `lo..`), with the
-    /// position as priority.
+    /// position as priority; the new order is left in `scratch.out`.
     fn reorder_interval(
         &self,
         cells: &[u32],
         lo: u32,
         position: &[u32],
         view: &View,
-    ) -> Result<Vec<u32>, OrderError> {
+        scratch: &mut RepairScratch,
+    ) -> Result<(), OrderError> {
         let mesh = self.mesh;
         let m = cells.len();
+        let RepairScratch {
+            successors,
+            indegree,
+            heap,
+            out,
+        } = scratch;
+        successors.clear();
+        successors.resize(m, [u32::MAX; 4]);
+        indegree.clear();
+        indegree.resize(m, 0);
+        heap.clear();
+        out.clear();
         let local = |c: u32| -> Option<usize> {
             let p = position[c as usize];
             (p >= lo && ((p - lo) as usize) < m).then(|| (p - lo) as usize)
         };
         // successors[k]: local ids of the cells that local cell k must precede.
-        let mut successors: Vec<[u32; 4]> = vec![[u32::MAX; 4]; m];
-        let mut indegree = vec![0u32; m];
         for (k, &c) in cells.iter().enumerate() {
             for (i, &n) in mesh.neighbors[c as usize].iter().enumerate() {
                 if n == NO_NEIGHBOR {
@@ -593,11 +607,11 @@ impl<'m> PowerSort<'m> {
                 }
             }
         }
-        let mut heap: BinaryHeap<std::cmp::Reverse<u32>> = (0..m as u32)
-            .filter(|&k| indegree[k as usize] == 0)
-            .map(std::cmp::Reverse)
-            .collect();
-        let mut out = Vec::with_capacity(m);
+        heap.extend(
+            (0..m as u32)
+                .filter(|&k| indegree[k as usize] == 0)
+                .map(std::cmp::Reverse),
+        );
         while let Some(std::cmp::Reverse(k)) = heap.pop() {
             out.push(cells[k as usize]);
             for &s in &successors[k as usize] {
@@ -629,8 +643,17 @@ impl<'m> PowerSort<'m> {
                 m - out.len(),
             )));
         }
-        Ok(out)
+        Ok(())
     }
+}
+
+/// Buffers of [`PowerSort::reorder_interval`], reused across intervals.
+#[derive(Default)]
+struct RepairScratch {
+    successors: Vec<[u32; 4]>,
+    indegree: Vec<u32>,
+    heap: BinaryHeap<std::cmp::Reverse<u32>>,
+    out: Vec<u32>,
 }
 
 /// A monotone map from keys to `u32`: finite keys spread linearly from `lo`, saturating at
