@@ -80,6 +80,15 @@ fn paper_scene(c: &mut Criterion) {
     c.bench_function("torus17_500x500", |b| {
         b.iter(|| render(&mesh, &values, &order, &cam, &tf, &opts).unwrap())
     });
+    let fast = RenderOptions { fast: true, ..opts };
+    c.bench_function("torus17_500x500_fast", |b| {
+        b.iter(|| render(&mesh, &values, &order, &cam, &tf, &fast).unwrap())
+    });
+    let mixture =
+        TransferFunction::new(tf.bands().to_vec(), tf.density_scale(), ColorMode::Mixture).unwrap();
+    c.bench_function("torus17_500x500_mixture", |b| {
+        b.iter(|| render(&mesh, &values, &order, &cam, &mixture, &opts).unwrap())
+    });
 }
 
 fn big_scene(c: &mut Criterion) {
