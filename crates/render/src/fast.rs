@@ -35,7 +35,7 @@ use wide::f64x4 as V;
 use crate::composite::RunsMut;
 use crate::integrate::{integrate_segment_with, BandKernel, Segment};
 use crate::raster::{Affine, CellSetup, Fragments, PixelRect, SmallTet, TileScan, View};
-use crate::runs::{same_band, RunCounts, TetHull, LANES, ONES};
+use crate::runs::{add_to_runs, same_band, RunCounts, TetHull, LANES};
 use crate::transfer::TransferFunction;
 
 /// A tetrahedron prepared for the approximate mode.
@@ -276,19 +276,15 @@ pub(crate) fn scan_tent_depths(
                 }
                 continue;
             }
-            let mut old = [0.0; LANES];
-            old.copy_from_slice(&run_depth[base..base + LANES]);
-            let old = V::new(old);
-            let mut limit = [0.0; LANES];
-            limit.copy_from_slice(&run_limit[base..base + LANES]);
-            let limit = V::new(limit);
-            let take = covered & old.simd_le(limit);
-            let new = old + take.select(w * d_peak, V::ZERO);
-            run_depth[base..base + LANES].copy_from_slice(&new.to_array());
-            let took = take.to_bitmask();
-            let ended = took & !new.simd_le(limit).to_bitmask();
-            counts.fragments += u64::from(ONES[took as usize]);
-            counts.terminated += usize::from(ONES[ended as usize]);
+            add_to_runs(
+                run_depth,
+                run_limit,
+                base,
+                covered,
+                covered,
+                w * d_peak,
+                &mut counts,
+            );
         }
     }
     rest.count = n_rest;

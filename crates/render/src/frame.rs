@@ -448,15 +448,10 @@ fn render_tile<M: ConvexCells + ?Sized>(
                             scan_tent_depths(&t, depth, setup, rect, scan, band, runs, frags);
                         total += counts.fragments;
                         buf.live -= counts.terminated;
-                        for q in 0..frags.count {
-                            let p = frags.pixel[q] as usize;
-                            if thr > 0.0 && !buf.is_live_with_run(p, thr) {
-                                continue;
-                            }
-                            total += 1;
+                        total += for_live(buf, frags, thr, |buf, q, p| {
                             buf.add_depth(p, band, frags.length[q] * depth, kernels, thr);
                             buf.end_fragment(p, thr);
-                        }
+                        });
                     }
                     _ => total += scan_tent(&t, setup, rect, scan, buf, kernels, mode, thr),
                 }
@@ -477,15 +472,10 @@ fn render_tile<M: ConvexCells + ?Sized>(
                 };
                 total += counts.fragments;
                 buf.live -= counts.terminated;
-                for q in 0..frags.count {
-                    let p = frags.pixel[q] as usize;
-                    if thr > 0.0 && !buf.is_live_with_run(p, thr) {
-                        continue;
-                    }
-                    total += 1;
+                total += for_live(buf, frags, thr, |buf, q, p| {
                     let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);
                     accumulate_fragment(buf, tf, kernels, p, band, kern, len, f_in, f_out, thr);
-                }
+                });
                 return;
             }
         }
@@ -672,6 +662,27 @@ fn scan_tent(
                 n += 1;
             }
         }
+    }
+    n
+}
+
+/// Calls `visit(buf, q, pixel)` for each of the `frags` a fused kernel handed back whose pixel
+/// is still live; returns how many.
+#[inline]
+fn for_live(
+    buf: &mut TileBuffer,
+    frags: &Fragments,
+    thr: f64,
+    mut visit: impl FnMut(&mut TileBuffer, usize, usize),
+) -> u64 {
+    let mut n = 0;
+    for q in 0..frags.count {
+        let p = frags.pixel[q] as usize;
+        if thr > 0.0 && !buf.is_live_with_run(p, thr) {
+            continue;
+        }
+        n += 1;
+        visit(buf, q, p);
     }
     n
 }

@@ -83,25 +83,24 @@ impl Image {
     /// An empty (fully transparent) image.
     #[must_use]
     pub fn new(width: u32, height: u32) -> Self {
+        Self::filled(width, height, 1.0)
+    }
+
+    /// Black, with transmittance `t` in every channel.
+    fn filled(width: u32, height: u32, t: f64) -> Self {
         let n = width as usize * height as usize;
         Self {
             width,
             height,
             color: vec![[0.0; 3]; n],
-            trans: vec![[1.0; 3]; n],
+            trans: vec![[t; 3]; n],
         }
     }
 
     /// An image whose every pixel is about to be written (zeroed memory is mapped lazily, so
     /// the tile workers that write it also take its page faults, in parallel).
     pub(crate) fn zeroed(width: u32, height: u32) -> Self {
-        let n = width as usize * height as usize;
-        Self {
-            width,
-            height,
-            color: vec![[0.0; 3]; n],
-            trans: vec![[0.0; 3]; n],
-        }
+        Self::filled(width, height, 0.0)
     }
 
     /// Width in pixels.

@@ -179,15 +179,15 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
                 let d_falling = depth_of.depth(len * tb, f_in, v_band_lo);
                 d = rising.select(d_rising, falling.select(d_falling, d));
             }
-            let old = V::new(lanes(run_depth, base));
-            let limit = V::new(lanes(run_limit, base));
-            let take = covered & old.simd_le(limit);
-            let new = old + (take & (inside_band | cut)).select(d, V::ZERO);
-            run_depth[base..base + LANES].copy_from_slice(&new.to_array());
-            let took = take.to_bitmask();
-            let ended = took & !new.simd_le(limit).to_bitmask();
-            counts.fragments += u64::from(ONES[took as usize]);
-            counts.terminated += usize::from(ONES[ended as usize]);
+            add_to_runs(
+                run_depth,
+                run_limit,
+                base,
+                covered,
+                inside_band | cut,
+                d,
+                &mut counts,
+            );
             gx += LANES as u32;
         }
     }
@@ -207,6 +207,30 @@ pub(crate) fn same_band(bands: &[u32], band: u32) -> u32 {
     wide::u32x4::new(b)
         .simd_eq(wide::u32x4::splat(band))
         .to_bitmask()
+}
+
+/// Adds depth lanes `d` to the runs at `base..base + LANES` where `add` holds, for the
+/// covered pixels that are still live, and counts them and those it terminates.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn add_to_runs(
+    run_depth: &mut [f64],
+    run_limit: &[f64],
+    base: usize,
+    covered: V,
+    add: V,
+    d: V,
+    counts: &mut RunCounts,
+) {
+    let old = V::new(lanes(run_depth, base));
+    let limit = V::new(lanes(run_limit, base));
+    let take = covered & old.simd_le(limit);
+    let new = old + (take & add).select(d, V::ZERO);
+    run_depth[base..base + LANES].copy_from_slice(&new.to_array());
+    let took = take.to_bitmask();
+    let ended = took & !new.simd_le(limit).to_bitmask();
+    counts.fragments += u64::from(ONES[took as usize]);
+    counts.terminated += usize::from(ONES[ended as usize]);
 }
 
 /// `LANES` values of `v` from `base`.
