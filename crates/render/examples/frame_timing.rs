@@ -91,7 +91,12 @@ fn main() {
     let tf = TransferFunction::new(
         vec![Band::new([0.1, 1.01], [1.0, 0.6, 0.25], [0.0, 1.0])],
         2.0,
-        ColorMode::Constant,
+        // MIXTURE=1: the mixture option (the general path, no depth runs).
+        if std::env::var("MIXTURE").is_ok() {
+            ColorMode::Mixture
+        } else {
+            ColorMode::Constant
+        },
     )
     .unwrap();
     let mut opts = RenderOptions::default();

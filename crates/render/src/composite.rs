@@ -17,7 +17,7 @@
 //! pixel instead of one per fragment, and is more accurate, not less (the seam test's
 //! telescoping lengths now sum before the exponential).
 
-use crate::integrate::{expm1_nonpositive, BandKernel, Segment};
+use crate::integrate::{expm1_nonpositive, expm1_nonpositive_lanes, BandKernel, Segment};
 use crate::runs::LANES;
 
 /// The order in which cells are composited.
@@ -178,7 +178,12 @@ impl TileBuffer {
         if self.run_depth[p] == 0.0 {
             return; // composites to exactly nothing (e.g. the runs of start_runs)
         }
-        let em1 = expm1_nonpositive(-self.run_depth[p]);
+        self.composite_run(p, kern, expm1_nonpositive(-self.run_depth[p]));
+    }
+
+    /// Composites a run of `kern`'s band with `T − 1 = em1` into pixel `p`.
+    #[inline(always)]
+    fn composite_run(&mut self, p: usize, kern: &BandKernel, em1: f64) {
         let k = -em1 * kern.inv_sigma();
         let color = kern.color();
         let (c, t) = (&mut self.color[p], &mut self.trans[p]);
@@ -188,11 +193,31 @@ impl TileBuffer {
         }
     }
 
-    /// Composites every pending run.
+    /// Composites every pending run; groups of [`LANES`] pixels with runs of one band take
+    /// one lane-parallel `expm1` (the same bits as [`TileBuffer::flush`]).
     pub fn flush_all(&mut self, kernels: &[Option<BandKernel>]) {
-        for p in 0..self.color.len() {
-            self.flush(p, kernels);
+        let n = self.color.len();
+        let mut p = 0;
+        while p + LANES <= n {
+            let b = self.run_band[p];
+            let uniform = b != NONE && self.run_band[p..p + LANES].iter().all(|&x| x == b);
+            match kernels.get(b as usize).and_then(Option::as_ref) {
+                Some(kern) if uniform => {
+                    let mut depth = [0.0; LANES];
+                    depth.copy_from_slice(&self.run_depth[p..p + LANES]);
+                    let em1 = expm1_nonpositive_lanes(-wide::f64x4::new(depth)).to_array();
+                    for l in 0..LANES {
+                        self.run_band[p + l] = NONE;
+                        if depth[l] != 0.0 {
+                            self.composite_run(p + l, kern, em1[l]);
+                        }
+                    }
+                }
+                _ => (p..p + LANES).for_each(|q| self.flush(q, kernels)),
+            }
+            p += LANES;
         }
+        (p..n).for_each(|q| self.flush(q, kernels));
     }
 
     /// Whether pixel `p` still needs work.

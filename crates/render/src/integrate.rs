@@ -125,41 +125,63 @@ fn emit(c: f64, sigma: f64, depth: f64) -> (f64, f64) {
 #[must_use]
 #[inline]
 pub(crate) fn expm1_nonpositive(x: f64) -> f64 {
-    // fdlibm's split of ln 2: LN2_HI has 32 trailing zero bits, so k·LN2_HI is exact.
-    const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
-    const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
-    const INV_LN2: f64 = std::f64::consts::LOG2_E;
-    // Adding 1.5·2^52 rounds to an integer held in the low mantissa bits.
-    const ROUND: f64 = 6_755_399_441_055_744.0;
     let x = x.max(-40.0);
-    let t = x * INV_LN2 + ROUND;
-    let k = t - ROUND;
-    let r = (x - k * LN2_HI) - k * LN2_LO;
-    // 1/n! for n = 13 down to 2.
-    const C: [f64; 12] = [
-        1.0 / 6_227_020_800.0,
-        1.0 / 479_001_600.0,
-        1.0 / 39_916_800.0,
-        1.0 / 3_628_800.0,
-        1.0 / 362_880.0,
-        1.0 / 40_320.0,
-        1.0 / 5_040.0,
-        1.0 / 720.0,
-        1.0 / 120.0,
-        1.0 / 24.0,
-        1.0 / 6.0,
-        0.5,
-    ];
-    let mut q = C[0];
-    for &c in &C[1..] {
+    let t = x * EXPM1_INV_LN2 + EXPM1_ROUND;
+    let k = t - EXPM1_ROUND;
+    let r = (x - k * EXPM1_LN2_HI) - k * EXPM1_LN2_LO;
+    let mut q = EXPM1_TAYLOR[0];
+    for &c in &EXPM1_TAYLOR[1..] {
         q = q * r + c;
     }
     let p = r + (r * r) * q;
     // 2^k from the integer in t's low bits (k ∈ [−58, 0], so the exponent stays normal).
-    let k_bits = t.to_bits().wrapping_sub(ROUND.to_bits());
+    let k_bits = t.to_bits().wrapping_sub(EXPM1_ROUND.to_bits());
     let scale = f64::from_bits(k_bits.wrapping_add(1023) << 52);
     scale * p + (scale - 1.0)
 }
+
+/// [`expm1_nonpositive`] on four lanes, with the same operations in the same order (so the
+/// same bits per lane).
+#[must_use]
+#[inline(always)]
+pub(crate) fn expm1_nonpositive_lanes(x: wide::f64x4) -> wide::f64x4 {
+    use wide::{f64x4 as V, u64x4 as U};
+    // `max` maps NaN to −40, as f64::max does.
+    let x = x.fast_max(V::splat(-40.0));
+    let t = x * V::splat(EXPM1_INV_LN2) + V::splat(EXPM1_ROUND);
+    let k = t - V::splat(EXPM1_ROUND);
+    let r = (x - k * V::splat(EXPM1_LN2_HI)) - k * V::splat(EXPM1_LN2_LO);
+    let mut q = V::splat(EXPM1_TAYLOR[0]);
+    for &c in &EXPM1_TAYLOR[1..] {
+        q = q * r + V::splat(c);
+    }
+    let p = r + (r * r) * q;
+    let k_bits = t.to_bits() - U::splat(EXPM1_ROUND.to_bits());
+    let scale = V::from_bits((k_bits + U::splat(1023)) << 52u32);
+    scale * p + (scale - V::ONE)
+}
+
+// fdlibm's split of ln 2: EXPM1_LN2_HI has 32 trailing zero bits, so k·LN2_HI is exact.
+const EXPM1_LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
+const EXPM1_LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
+const EXPM1_INV_LN2: f64 = std::f64::consts::LOG2_E;
+/// Adding 1.5·2^52 rounds to an integer held in the low mantissa bits.
+const EXPM1_ROUND: f64 = 6_755_399_441_055_744.0;
+/// 1/n! for n = 13 down to 2.
+const EXPM1_TAYLOR: [f64; 12] = [
+    1.0 / 6_227_020_800.0,
+    1.0 / 479_001_600.0,
+    1.0 / 39_916_800.0,
+    1.0 / 3_628_800.0,
+    1.0 / 362_880.0,
+    1.0 / 40_320.0,
+    1.0 / 5_040.0,
+    1.0 / 720.0,
+    1.0 / 120.0,
+    1.0 / 24.0,
+    1.0 / 6.0,
+    0.5,
+];
 
 /// See [`BandKernel::depth_constants`]: `depth = depth_scale·L·max(0, density_lo +
 /// density_step·((f̄ − range_lo)·inv_width))`.
@@ -363,6 +385,24 @@ pub(crate) fn integrate_segment_with(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn expm1_lanes_match_scalar_bitwise() {
+        let mut x = -45.0f64;
+        while x <= 0.0 {
+            let xs = [x, x * 0.5, -x * x * 1e-9, -1e-300];
+            let v = expm1_nonpositive_lanes(wide::f64x4::new(xs)).to_array();
+            for (l, &xl) in xs.iter().enumerate() {
+                assert_eq!(v[l].to_bits(), expm1_nonpositive(xl).to_bits(), "{xl}");
+            }
+            x += 0.013;
+        }
+        let v = expm1_nonpositive_lanes(wide::f64x4::new([f64::NAN, f64::NEG_INFINITY, -0.0, 0.0]));
+        let want = [f64::NAN, f64::NEG_INFINITY, -0.0, 0.0].map(expm1_nonpositive);
+        for l in 0..4 {
+            assert_eq!(v.to_array()[l].to_bits(), want[l].to_bits());
+        }
+    }
 
     #[test]
     fn fast_expm1_matches_libm() {
