@@ -399,8 +399,8 @@ mod tests {
         }
         let v = expm1_nonpositive_lanes(wide::f64x4::new([f64::NAN, f64::NEG_INFINITY, -0.0, 0.0]));
         let want = [f64::NAN, f64::NEG_INFINITY, -0.0, 0.0].map(expm1_nonpositive);
-        for l in 0..4 {
-            assert_eq!(v.to_array()[l].to_bits(), want[l].to_bits());
+        for (got, want) in v.to_array().iter().zip(want) {
+            assert_eq!(got.to_bits(), want.to_bits());
         }
     }
 
