@@ -19,13 +19,13 @@ use crate::camera::Camera;
 use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
 use crate::fast::{scan_tent_depths, tent, Tent, TentSetup};
-use crate::integrate::{integrate_band, integrate_segment_with, BandKernel};
+use crate::integrate::{expm1_nonpositive, integrate_band, integrate_segment_with, BandKernel};
 use crate::output::{Image, TileRow};
 use crate::raster::{
     scan_cell, screen_bounds, CellSetup, Fragments, PixelRect, SetupError, TileScan, View,
     MAX_FACES,
 };
-use crate::runs::scan_tet_runs;
+use crate::runs::{scan_tet_direct, scan_tet_runs};
 use crate::slicing::for_each_piece;
 use crate::transfer::{ColorMode, TransferFunction};
 
@@ -385,16 +385,32 @@ fn render_tile<M: ConvexCells + ?Sized>(
         Compositing::FrontToBack => options.termination,
         Compositing::BackToFront => 0.0,
     };
-    // The fused kernel (crate::runs) takes whole cells inside one grey band.
+    // The fused kernels (crate::runs) take tetrahedra that meet one grey band.
     #[cfg(not(test))]
-    let fused = accumulate;
+    let fused_allowed = true;
     #[cfg(test)]
-    let fused = accumulate && !FUSED_OFF.load(std::sync::atomic::Ordering::Relaxed);
+    let fused_allowed = !FUSED_OFF.load(std::sync::atomic::Ordering::Relaxed);
+    let fused = accumulate && fused_allowed;
     if accumulate {
         if let Some(b) = kernels.iter().position(Option::is_some) {
             buf.start_runs(b as u32, thr);
         }
     }
+    // Front to back without depth runs (the mixture option): the direct fused kernel.
+    let direct = fused_allowed && mode == Compositing::FrontToBack && !accumulate;
+    // Where the next band below each band ends (−∞ if none): the fused kernels' cut at a
+    // band's lower end needs `f` below it to be in no band.
+    let below_end: Vec<f64> = tf
+        .bands()
+        .iter()
+        .map(|b| {
+            tf.bands()
+                .iter()
+                .map(|r| r.range[1])
+                .filter(|&end| end <= b.range[0])
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .collect();
     let mut total = 0u64;
     let mut one = |buf: &mut TileBuffer, &(c, r): &(u32, PixelRect)| {
         let Some(rect) = r.intersect(&tile) else {
@@ -465,10 +481,11 @@ fn render_tile<M: ConvexCells + ?Sized>(
                 frags.count = 0;
                 let runs = buf.runs_mut();
                 let band = band as u32;
+                let below = below_end[band as usize];
                 let counts = if view.perspective {
-                    scan_tet_runs::<true>(setup, &tet, rect, scan, kern, band, runs, frags)
+                    scan_tet_runs::<true>(setup, &tet, rect, scan, kern, band, below, runs, frags)
                 } else {
-                    scan_tet_runs::<false>(setup, &tet, rect, scan, kern, band, runs, frags)
+                    scan_tet_runs::<false>(setup, &tet, rect, scan, kern, band, below, runs, frags)
                 };
                 total += counts.fragments;
                 buf.live -= counts.terminated;
@@ -478,6 +495,30 @@ fn render_tile<M: ConvexCells + ?Sized>(
                 });
                 return;
             }
+        }
+        if let (true, true, Some((band, kern)), Some(tet)) =
+            (direct, alone, kernel, setup.small_tet())
+        {
+            frags.count = 0;
+            let (below, cm) = (below_end[band], tf.mode());
+            total += if view.perspective {
+                scan_tet_direct::<true>(setup, &tet, rect, scan, kern, below, cm, buf, thr, frags)
+            } else {
+                scan_tet_direct::<false>(setup, &tet, rect, scan, kern, below, cm, buf, thr, frags)
+            };
+            total += for_live(buf, frags, thr, |buf, q, p| {
+                let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);
+                // As add_all below would composite it.
+                let seg = if kern.contains(f_in, f_out) {
+                    let em1 = expm1_nonpositive(-kern.depth(len, f_in, f_out));
+                    kern.segment(em1, tf.mode(), f_in, f_out)
+                } else {
+                    integrate_segment_with(tf, kernels, len, f_in, f_out)
+                };
+                buf.add(p, &seg, mode);
+                buf.end_fragment(p, thr);
+            });
+            return;
         }
         scan_cell(
             setup,

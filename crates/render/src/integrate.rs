@@ -206,6 +206,9 @@ pub(crate) struct BandKernel {
     /// `s·σ`.
     depth_scale: f64,
     inv_sigma: f64,
+    /// `σ` and `s` themselves, for [`integrate_band`]'s formulas.
+    sigma: f64,
+    density_scale: f64,
 }
 
 impl BandKernel {
@@ -222,6 +225,8 @@ impl BandKernel {
             density_step: band.density[1] - band.density[0],
             depth_scale: density_scale * sigma,
             inv_sigma: 1.0 / sigma,
+            sigma,
+            density_scale,
         })
     }
 
@@ -276,6 +281,24 @@ impl BandKernel {
             inv_width: self.inv_width,
             depth_scale: self.depth_scale,
         }
+    }
+
+    /// The band.
+    #[inline]
+    pub fn band(&self) -> &Band {
+        &self.band
+    }
+
+    /// `s`, the transfer function's density scale.
+    #[inline]
+    pub fn density_scale(&self) -> f64 {
+        self.density_scale
+    }
+
+    /// The band's grey `σ`.
+    #[inline]
+    pub fn sigma(&self) -> f64 {
+        self.sigma
     }
 
     /// The band's value range `[lo, hi)`.

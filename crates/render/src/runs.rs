@@ -18,8 +18,10 @@
 //! makes sure no other band meets the cell's value range), so a piece crossing the band's
 //! lower boundary is cut there exactly as [`crate::slicing::for_each_piece`] cuts it.
 
-use crate::composite::RunsMut;
+use crate::composite::{RunsMut, TileBuffer};
 use crate::integrate::BandKernel;
+use crate::integrate::{expm1_nonpositive_lanes, Segment};
+use crate::transfer::ColorMode;
 use wide::f64x4 as V;
 
 use crate::raster::{ceil_i64, floor_i64, CellSetup, Fragments, PixelRect, SmallTet, TileScan};
@@ -36,40 +38,37 @@ pub(crate) struct RunCounts {
     pub terminated: usize,
 }
 
-/// Adds the optical depth of tetrahedron `tet` (in band `band`, whose kernel is `kern`) to
-/// the pending runs of the live pixels of `rect` it covers; pixels that need the general path
-/// are appended to `rest` (whose `count` the caller resets), liveness not yet tested.
-///
-/// `tet` is `setup`'s [`CellSetup::small_tet`].
-#[allow(clippy::too_many_arguments)]
+/// One group of [`LANES`] pixels of a tetrahedron: the tile-local index of its first pixel,
+/// which lanes the cell covers (a mask, and as bits), and per lane the world length inside
+/// the cell and `f` at its entry and exit.
+#[derive(Clone, Copy)]
+pub(crate) struct TetGroup {
+    pub base: usize,
+    pub covered: V,
+    pub covered_bits: u32,
+    pub len: V,
+    pub f_in: V,
+    pub f_out: V,
+}
+
+/// Calls `visit` for every group of `rect`'s rows that the tetrahedron `tet` (of `setup`)
+/// covers at least partly. Every lane's arithmetic is that of [`crate::raster`]'s per-pixel
+/// path, in the same order.
 #[inline(always)]
-pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
+pub(crate) fn for_tet_groups<const PERSPECTIVE: bool>(
     setup: &CellSetup,
     tet: &SmallTet<'_>,
     rect: PixelRect,
     scan: &TileScan,
-    kern: &BandKernel,
-    band: u32,
-    runs: RunsMut<'_>,
-    rest: &mut Fragments,
-) -> RunCounts {
-    let RunsMut {
-        band: run_band,
-        depth: run_depth,
-        limit: run_limit,
-    } = runs;
+    mut visit: impl FnMut(&TetGroup),
+) {
     let tile = scan.rect;
     let tw = scan.tw;
-    let mut counts = RunCounts::default();
-    let mut n_rest = rest.count;
     let (front_pad, back_pad) = if PERSPECTIVE {
         (f64::INFINITY, 0.0)
     } else {
         (0.0, f64::INFINITY)
     };
-    let (band_lo, band_hi) = kern.range();
-    let depth_of = DepthKernel::new(kern);
-    let (v_band_lo, v_band_hi) = (V::splat(band_lo), V::splat(band_hi));
     let lane = V::new([0.0, 1.0, 2.0, 3.0]);
     let hull = TetHull::new(setup);
     for j in rect.y0..rect.y1 {
@@ -104,6 +103,7 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
         while gx < x1 {
             let base = row_start + (gx - tile.x0) as usize;
             let x = V::splat(f64::from(gx)) + lane;
+            gx += LANES as u32;
             let inside = x.simd_ge(x0f) & x.simd_lt(x1f);
             let (covered, len, f_in, f_out) = if PERSPECTIVE {
                 let k = V::new(lanes(&scan.k, base));
@@ -138,61 +138,236 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
                 (covered, t_out - t_in, f0 + t_in * g_c, f0 + t_out * g_c)
             };
             let covered_bits = covered.to_bitmask();
-            if covered_bits == 0 {
-                gx += LANES as u32;
-                continue;
+            if covered_bits != 0 {
+                visit(&TetGroup {
+                    base,
+                    covered,
+                    covered_bits,
+                    len,
+                    f_in,
+                    f_out,
+                });
             }
-            // Per lane, as slicing::for_each_piece would cut it: the whole piece inside the
-            // band, the part above `band_lo` of a piece crossing it (the part below is in no
-            // band), or nothing (below the band).
-            let (lo, hi) = (f_in.fast_min(f_out), f_in.fast_max(f_out));
-            let inside_band = lo.simd_ge(v_band_lo) & hi.simd_lt(v_band_hi);
-            let cut = lo.simd_lt(v_band_lo) & v_band_lo.simd_lt(hi) & hi.simd_lt(v_band_hi);
-            let handled = inside_band | cut | hi.simd_le(v_band_lo);
-            let bands = &run_band[base..base + LANES];
-            let same_band = same_band(bands, band);
-            if covered_bits & !(handled.to_bitmask() & same_band) != 0 {
-                let (len, f_in, f_out) = (len.to_array(), f_in.to_array(), f_out.to_array());
-                for l in 0..LANES {
-                    if covered_bits & (1 << l) != 0 {
-                        rest.pixel[n_rest] = (base + l) as u32;
-                        rest.length[n_rest] = len[l];
-                        rest.f_in[n_rest] = f_in[l];
-                        rest.f_out[n_rest] = f_out[l];
-                        n_rest += 1;
-                    }
-                }
-                gx += LANES as u32;
-                continue;
-            }
-            let mut d = depth_of.depth(len, f_in, f_out);
-            if (covered & cut).any() {
-                // for_each_piece's cut at `band_lo`, bit for bit: the piece above it runs
-                // from parameter `tb` to 1 (rising `f`) or from 0 to `tb` (falling).
-                let inv = V::ONE / (f_out - f_in);
-                let tb = ((v_band_lo - f_in) * inv)
-                    .fast_max(V::ZERO)
-                    .fast_min(V::ONE);
-                let rising = cut & f_in.simd_lt(f_out);
-                let falling = cut & f_in.simd_gt(f_out);
-                let d_rising = depth_of.depth(len * (V::ONE - tb), v_band_lo, f_out);
-                let d_falling = depth_of.depth(len * tb, f_in, v_band_lo);
-                d = rising.select(d_rising, falling.select(d_falling, d));
-            }
-            add_to_runs(
-                run_depth,
-                run_limit,
-                base,
-                covered,
-                inside_band | cut,
-                d,
-                &mut counts,
-            );
-            gx += LANES as u32;
         }
     }
+}
+
+/// How each lane's piece relates to the band `[lo, hi)`, as
+/// [`crate::slicing::for_each_piece`] would cut it: the whole piece inside the band, a piece
+/// crossing `lo` (rising or falling `f`), or nothing (below). Below `lo`, `f` must stay in
+/// no band: at or above `below_end`, where the next band down ends (−∞ if none); `handled`
+/// fails where it does not, or where `f` reaches `hi`. `tb` is the cut's ray parameter, bit
+/// for bit for_each_piece's (only meaningful in `cut` lanes).
+#[derive(Clone, Copy)]
+struct BandCut {
+    inside: V,
+    cut: V,
+    rising: V,
+    falling: V,
+    handled: V,
+    tb: V,
+}
+
+impl BandCut {
+    #[inline(always)]
+    fn new(g: &TetGroup, lo: V, hi: V, below_end: V) -> Self {
+        let (f_lo, f_hi) = (g.f_in.fast_min(g.f_out), g.f_in.fast_max(g.f_out));
+        let inside = f_lo.simd_ge(lo) & f_hi.simd_lt(hi);
+        let gap = f_lo.simd_ge(below_end);
+        let cut = f_lo.simd_lt(lo) & lo.simd_lt(f_hi) & f_hi.simd_lt(hi) & gap;
+        let mut tb = V::ZERO;
+        if (g.covered & cut).any() {
+            let inv = V::ONE / (g.f_out - g.f_in);
+            tb = ((lo - g.f_in) * inv).fast_max(V::ZERO).fast_min(V::ONE);
+        }
+        Self {
+            inside,
+            cut,
+            rising: cut & g.f_in.simd_lt(g.f_out),
+            falling: cut & g.f_in.simd_gt(g.f_out),
+            handled: inside | cut | (f_hi.simd_le(lo) & gap),
+            tb,
+        }
+    }
+}
+
+/// Appends the covered lanes of `g` to `rest` for the general path.
+#[inline(always)]
+fn hand_back(g: &TetGroup, rest: &mut Fragments, n_rest: &mut usize) {
+    let (len, f_in, f_out) = (g.len.to_array(), g.f_in.to_array(), g.f_out.to_array());
+    for l in 0..LANES {
+        if g.covered_bits & (1 << l) != 0 {
+            rest.pixel[*n_rest] = (g.base + l) as u32;
+            rest.length[*n_rest] = len[l];
+            rest.f_in[*n_rest] = f_in[l];
+            rest.f_out[*n_rest] = f_out[l];
+            *n_rest += 1;
+        }
+    }
+}
+
+/// Adds the optical depth of tetrahedron `tet` (in band `band`, whose kernel is `kern`) to
+/// the pending runs of the live pixels of `rect` it covers; pixels that need the general path
+/// are appended to `rest` (whose `count` the caller resets), liveness not yet tested.
+///
+/// `tet` is `setup`'s [`CellSetup::small_tet`]; `below_end` is where the next band below
+/// `band` ends (see `BandCut`).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
+    setup: &CellSetup,
+    tet: &SmallTet<'_>,
+    rect: PixelRect,
+    scan: &TileScan,
+    kern: &BandKernel,
+    band: u32,
+    below_end: f64,
+    runs: RunsMut<'_>,
+    rest: &mut Fragments,
+) -> RunCounts {
+    let RunsMut {
+        band: run_band,
+        depth: run_depth,
+        limit: run_limit,
+    } = runs;
+    let mut counts = RunCounts::default();
+    let mut n_rest = rest.count;
+    let (band_lo, band_hi) = kern.range();
+    let depth_of = DepthKernel::new(kern);
+    let (v_band_lo, v_band_hi) = (V::splat(band_lo), V::splat(band_hi));
+    let below_end = V::splat(below_end);
+    for_tet_groups::<PERSPECTIVE>(setup, tet, rect, scan, |g| {
+        let c = BandCut::new(g, v_band_lo, v_band_hi, below_end);
+        let same_band = same_band(&run_band[g.base..g.base + LANES], band);
+        if g.covered_bits & !(c.handled.to_bitmask() & same_band) != 0 {
+            hand_back(g, rest, &mut n_rest);
+            return;
+        }
+        let mut d = depth_of.depth(g.len, g.f_in, g.f_out);
+        if (g.covered & c.cut).any() {
+            // for_each_piece's cut at `band_lo`: the piece above it runs from parameter `tb`
+            // to 1 (rising `f`) or from 0 to `tb` (falling).
+            let d_rising = depth_of.depth(g.len * (V::ONE - c.tb), v_band_lo, g.f_out);
+            let d_falling = depth_of.depth(g.len * c.tb, g.f_in, v_band_lo);
+            d = c.rising.select(d_rising, c.falling.select(d_falling, d));
+        }
+        add_to_runs(
+            run_depth,
+            run_limit,
+            g.base,
+            g.covered,
+            c.inside | c.cut,
+            d,
+            &mut counts,
+        );
+    });
     rest.count = n_rest;
     counts
+}
+
+/// Composites tetrahedron `tet` (whose values meet the grey band of `kern` only, and stay
+/// below its upper end) front to back into the live pixels of `rect` it covers, each pixel's
+/// piece integrated on its own: the mixture option's path (no depth runs), bitwise the
+/// general path's — the kernel's formulas for pieces inside the band, `integrate_band`'s for
+/// pieces cut at its lower end. Pixels that need the general path are appended to `rest`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn scan_tet_direct<const PERSPECTIVE: bool>(
+    setup: &CellSetup,
+    tet: &SmallTet<'_>,
+    rect: PixelRect,
+    scan: &TileScan,
+    kern: &BandKernel,
+    below_end: f64,
+    mode: ColorMode,
+    buf: &mut TileBuffer,
+    thr: f64,
+    rest: &mut Fragments,
+) -> u64 {
+    let below_end = V::splat(below_end);
+    let mut n_rest = rest.count;
+    let mut fragments = 0u64;
+    let band = kern.band();
+    let (band_lo, band_hi) = kern.range();
+    let depth_of = DepthKernel::new(kern);
+    let (v_band_lo, v_band_hi) = (V::splat(band_lo), V::splat(band_hi));
+    let sigma = V::splat(kern.sigma());
+    let inv_sigma = V::splat(kern.inv_sigma());
+    let scale = V::splat(kern.density_scale());
+    let half = V::splat(0.5);
+    // Band::density_at and Band::color_at on lanes.
+    let (r0, r1) = (V::splat(band.range[0]), V::splat(band.range[1]));
+    let (d0, d1) = (V::splat(band.density[0]), V::splat(band.density[1]));
+    let density_at = |f: V| d0 + (d1 - d0) * ((f - r0) / (r1 - r0));
+    let colour_at = |f: V| -> [V; 3] {
+        let c = band.color;
+        match (mode, band.color_hi) {
+            (ColorMode::Mixture, Some(hi)) => {
+                let x = ((f - r0) / (r1 - r0)).fast_max(V::ZERO).fast_min(V::ONE);
+                std::array::from_fn(|ch| V::splat(c[ch]) + V::splat(hi[ch] - c[ch]) * x)
+            }
+            _ => c.map(V::splat),
+        }
+    };
+    for_tet_groups::<PERSPECTIVE>(setup, tet, rect, scan, |g| {
+        let c = BandCut::new(g, v_band_lo, v_band_hi, below_end);
+        if g.covered_bits & !c.handled.to_bitmask() != 0 {
+            hand_back(g, rest, &mut n_rest);
+            return;
+        }
+        // Inside the band: BandKernel::expm1_depths and BandKernel::segment.
+        let em1_in = expm1_nonpositive_lanes(-depth_of.depth(g.len, g.f_in, g.f_out));
+        let mut em1 = em1_in;
+        let mut k = -em1_in * inv_sigma;
+        let mut colour = colour_at(half * (g.f_in + g.f_out));
+        if (g.covered & c.cut).any() {
+            // Cut at the band's lower end: integrate_band on the piece above it.
+            let (l, fa, fb) = (
+                c.rising.select(g.len * (V::ONE - c.tb), g.len * c.tb),
+                c.rising.select(v_band_lo, g.f_in),
+                c.rising.select(g.f_out, v_band_lo),
+            );
+            let rho_mean = half * (density_at(fa) + density_at(fb));
+            let depth = scale * l * rho_mean.fast_max(V::ZERO);
+            let valid = depth.simd_gt(V::ZERO);
+            let em1_cut = valid.select(expm1_nonpositive_lanes(-(sigma * depth)), V::ZERO);
+            let k_cut = -em1_cut / sigma;
+            let colour_cut = colour_at(half * (fa + fb));
+            em1 = c.cut.select(em1_cut, em1);
+            k = c.cut.select(k_cut, k);
+            for ch in 0..3 {
+                colour[ch] = c.cut.select(colour_cut[ch], colour[ch]);
+            }
+        }
+        // Below the band: nothing.
+        let some = c.inside | c.cut;
+        let (em1, k) = (some.select(em1, V::ZERO), some.select(k, V::ZERO));
+        let (em1, k) = (em1.to_array(), k.to_array());
+        let colour = colour.map(|v| v.to_array());
+        for l in 0..LANES {
+            if g.covered_bits & (1 << l) == 0 {
+                continue;
+            }
+            let p = g.base + l;
+            if thr > 0.0 && !buf.is_live(p, thr) {
+                continue;
+            }
+            fragments += 1;
+            let emitted = [
+                colour[0][l] * k[l],
+                colour[1][l] * k[l],
+                colour[2][l] * k[l],
+            ];
+            let seg = Segment {
+                emitted,
+                transmittance: [1.0 + em1[l]; 3],
+            };
+            buf.add(p, &seg, crate::composite::Compositing::FrontToBack);
+            buf.end_fragment(p, thr);
+        }
+    });
+    rest.count = n_rest;
+    fragments
 }
 
 /// Set bits of a lane mask (baseline x86-64 has no `popcnt`; its software fallback cost more

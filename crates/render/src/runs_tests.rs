@@ -31,34 +31,56 @@ fn images_equal(a: &Image, b: &Image) -> Result<(), String> {
     Ok(())
 }
 
-fn transfer(two_bands: bool) -> TransferFunction {
-    let mut bands = vec![Band::new([0.3, 0.8], [1.0, 0.6, 0.25], [0.0, 1.5])];
-    if two_bands {
-        bands.push(Band::new([0.8, 1.2], [0.2, 0.5, 1.0], [1.5, 0.5]));
+/// One band, two contiguous bands (a break with a band on both sides, where the cut at a
+/// band's lower end must not apply), or two bands with a gap; colours that change across each
+/// band for the mixture option.
+fn transfer(layout: u8, mode: ColorMode) -> TransferFunction {
+    let mut low = Band::new([0.3, 0.8], [1.0, 0.6, 0.25], [0.0, 1.5]);
+    low.color_hi = Some([0.4, 0.9, 0.1]);
+    let mut bands = vec![low];
+    let upper = match layout {
+        1 => Some([0.8, 1.2]),
+        2 => Some([0.85, 1.2]),
+        _ => None,
+    };
+    if let Some(range) = upper {
+        let mut high = Band::new(range, [0.2, 0.5, 1.0], [1.5, 0.5]);
+        high.color_hi = Some([0.9, 0.9, 0.9]);
+        bands.push(high);
     }
-    TransferFunction::new(bands, 3.0, ColorMode::Constant).unwrap()
+    TransferFunction::new(bands, 3.0, mode).unwrap()
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(ProptestConfig::with_cases(48))]
 
     /// Random Delaunay meshes and views (outside and inside the hull, perspective and
-    /// orthographic), one or two bands, with cells inside, across the lower boundary of,
-    /// and above the first band: the fused image is bitwise the general one.
+    /// orthographic), one band or two (contiguous or with a gap), constant colours (depth
+    /// runs) or the mixture option (direct compositing), with cells inside, across the lower
+    /// boundary of, between and above the bands: the fused image is bitwise the general one.
     #[test]
     fn fused_kernel_matches_general_path(
         seed in any::<u64>(),
-        two_bands in any::<bool>(),
+        layout in 0u8..3,
+        mixture in any::<bool>(),
         ortho in any::<bool>(),
         inside in any::<bool>(),
         termination in prop_oneof![Just(0.0), Just(1e-4), Just(0.3)],
+        on_breaks in any::<bool>(),
     ) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let points: Vec<DVec3> = (0..300)
             .map(|_| DVec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
             .collect();
         let mesh = tetcloud_delaunay::triangulate(points).unwrap().mesh;
-        let values: Vec<f64> = mesh.points.iter().map(|p| 1.2 * (-p.length_squared()).exp()).collect();
+        // Values on a 0.05 grid put vertices exactly on the breaks, where rounding along a
+        // ray can dip below a band's lower end inside a cell that does not.
+        let values: Vec<f64> = mesh
+            .points
+            .iter()
+            .map(|p| 1.2 * (-p.length_squared()).exp())
+            .map(|v| if on_breaks { (v * 20.0).round() / 20.0 } else { v })
+            .collect();
         let dir = DVec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0))
             .normalize_or(DVec3::X);
         let eye = if inside && !ortho { dir * 0.3 } else { dir * 4.0 };
@@ -71,7 +93,8 @@ proptest! {
         let cam = Camera::new(eye, target, DVec3::Z, projection, 70, 50).unwrap();
         let view = if ortho { View::orthographic(cam.forward()) } else { View::perspective(eye) }.unwrap();
         let order = PowerSort::new(&mesh).unwrap().order(&view, SortDirection::FrontToBack).unwrap().cells;
-        let tf = transfer(two_bands);
+        let mode = if mixture { ColorMode::Mixture } else { ColorMode::Constant };
+        let tf = transfer(layout, mode);
         let options = RenderOptions { termination, tile_size: 16, ..RenderOptions::default() };
         let _guard = LOCK.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         FUSED_OFF.store(false, std::sync::atomic::Ordering::Relaxed);
