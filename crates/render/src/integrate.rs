@@ -129,11 +129,16 @@ pub(crate) fn expm1_nonpositive(x: f64) -> f64 {
     let t = x * EXPM1_INV_LN2 + EXPM1_ROUND;
     let k = t - EXPM1_ROUND;
     let r = (x - k * EXPM1_LN2_HI) - k * EXPM1_LN2_LO;
-    let mut q = EXPM1_TAYLOR[0];
-    for &c in &EXPM1_TAYLOR[1..] {
-        q = q * r + c;
-    }
-    let p = r + (r * r) * q;
+    let c = &EXPM1_TAYLOR;
+    // Estrin's scheme: four dependent steps instead of Horner's twelve (the lane version's
+    // latency bounds the mixture option's pixel pass).
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let b0 = (c[0] + c[1] * r) + (c[2] + c[3] * r) * r2;
+    let b1 = (c[4] + c[5] * r) + (c[6] + c[7] * r) * r2;
+    let b2 = (c[8] + c[9] * r) + (c[10] + c[11] * r) * r2;
+    let q = (b0 + b1 * r4) + b2 * (r4 * r4);
+    let p = r + r2 * q;
     // 2^k from the integer in t's low bits (k ∈ [−58, 0], so the exponent stays normal).
     let k_bits = t.to_bits().wrapping_sub(EXPM1_ROUND.to_bits());
     let scale = f64::from_bits(k_bits.wrapping_add(1023) << 52);
@@ -151,11 +156,14 @@ pub(crate) fn expm1_nonpositive_lanes(x: wide::f64x4) -> wide::f64x4 {
     let t = x * V::splat(EXPM1_INV_LN2) + V::splat(EXPM1_ROUND);
     let k = t - V::splat(EXPM1_ROUND);
     let r = (x - k * V::splat(EXPM1_LN2_HI)) - k * V::splat(EXPM1_LN2_LO);
-    let mut q = V::splat(EXPM1_TAYLOR[0]);
-    for &c in &EXPM1_TAYLOR[1..] {
-        q = q * r + V::splat(c);
-    }
-    let p = r + (r * r) * q;
+    let c = EXPM1_TAYLOR.map(V::splat);
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let b0 = (c[0] + c[1] * r) + (c[2] + c[3] * r) * r2;
+    let b1 = (c[4] + c[5] * r) + (c[6] + c[7] * r) * r2;
+    let b2 = (c[8] + c[9] * r) + (c[10] + c[11] * r) * r2;
+    let q = (b0 + b1 * r4) + b2 * (r4 * r4);
+    let p = r + r2 * q;
     let k_bits = t.to_bits() - U::splat(EXPM1_ROUND.to_bits());
     let scale = V::from_bits((k_bits + U::splat(1023)) << 52u32);
     scale * p + (scale - V::ONE)
@@ -167,20 +175,20 @@ const EXPM1_LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
 const EXPM1_INV_LN2: f64 = std::f64::consts::LOG2_E;
 /// Adding 1.5·2^52 rounds to an integer held in the low mantissa bits.
 const EXPM1_ROUND: f64 = 6_755_399_441_055_744.0;
-/// 1/n! for n = 13 down to 2.
+/// 1/n! for n = 2 up to 13: `q(r) = Σ EXPM1_TAYLOR[i]·r^i`, `e^r − 1 = r + r²·q(r)`.
 const EXPM1_TAYLOR: [f64; 12] = [
-    1.0 / 6_227_020_800.0,
-    1.0 / 479_001_600.0,
-    1.0 / 39_916_800.0,
-    1.0 / 3_628_800.0,
-    1.0 / 362_880.0,
-    1.0 / 40_320.0,
-    1.0 / 5_040.0,
-    1.0 / 720.0,
-    1.0 / 120.0,
-    1.0 / 24.0,
-    1.0 / 6.0,
     0.5,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5_040.0,
+    1.0 / 40_320.0,
+    1.0 / 362_880.0,
+    1.0 / 3_628_800.0,
+    1.0 / 39_916_800.0,
+    1.0 / 479_001_600.0,
+    1.0 / 6_227_020_800.0,
 ];
 
 /// See [`BandKernel::depth_constants`]: `depth = depth_scale·L·max(0, density_lo +
