@@ -32,13 +32,15 @@
 //!
 //! # Performance
 //!
-//! The common case — a tetrahedron seen from outside whose values meet one grey band, front
-//! to back with constant colours — runs through one fused pass ([`runs`]): scan conversion,
-//! integration and compositing in 4-lane `f64` vectors (`wide`, AVX2 in the default x86-64-v3
-//! build) over runs of adjacent pixels, with no compaction or scatter, adding optical depth
-//! to the pixels' pending runs. It gives bitwise the image of the general path (a property
-//! test renders random meshes and views both ways). Tile buffers are reused per worker and
-//! written straight into the image.
+//! The common case — a tetrahedron seen from outside whose values meet one grey band — runs
+//! through one fused pass ([`runs`]): scan conversion, integration and compositing in 4-lane
+//! `f64` vectors (`wide`, AVX2 in the default x86-64-v3 build) over runs of adjacent pixels,
+//! with no compaction or scatter. With constant colours front to back it only adds optical
+//! depth to the pixels' pending runs (one `expm1` per pixel at the end, itself lane-parallel);
+//! with the mixture option each pixel's piece gets its own lane-parallel `expm1` and colour
+//! and is composited at once. Both give bitwise the image of the general path (a property test
+//! renders random meshes, views, band layouts and colour modes both ways). Tile buffers are
+//! reused per worker and written straight into the image.
 //!
 //! Measured on the shared 2-core machine (wall times move by ±20% with the host's load, so
 //! instruction counts — `valgrind --tool=cachegrind` on `examples/frame_timing.rs`, one frame
@@ -46,8 +48,10 @@
 //!
 //! | paper scene: 17³ torus lattice, 24,568 tets (15,624 culled), 500², 3.23M fragments | before | now |
 //! |---|---|---|
-//! | instructions per frame, exact | 881M | 308M |
-//! | instructions per frame, `fast` | — | 273M |
+//! | instructions per frame, exact | 881M | 322M |
+//! | instructions per frame, `fast` | — | 295M |
+//! | instructions per frame, mixture option (general path → direct fused kernel) | — | 627M |
+//! | min frame time of 20 runs, mixture option | 89 ms (loaded) / 52 ms (criterion mean) | 41 ms |
 //! | min frame time of 20–30 runs, exact (`frame_timing paper`) | 43–59 ms | 16–22 ms |
 //! | `tetcloud render … --timings` `render:` line (order included, one cold frame), exact | 61–73 ms | 26–30 ms |
 //! | the same, `--fast` | — | 24–28 ms |
@@ -64,7 +68,7 @@
 //!
 //! The fast mode's error against the exact mode (linear premultiplied RGBA, ×255): paper
 //! scene max 10.0, RMSE 0.83 (cells ~20 px wide); 1M-tet scene max 2.3, RMSE 0.18. It saves
-//! only 10% of the instructions on the paper scene: about half of its drawn cells cross the
+//! only 8% of the instructions on the paper scene: about half of its drawn cells cross the
 //! band's lower break and are rendered exactly, and the exact path is already one fused
 //! pass. On the 1M-tet scene (cells ~3 pixels per row) both modes take the same time. An
 //! earlier version gave every cell a tent, breaks included: 28% fewer instructions, but RMSE
