@@ -163,17 +163,25 @@ impl SceneFile {
                 fov_y_degrees: f.unwrap_or(30.0),
             },
         };
+        let width = cam.and_then(|c| c.width).unwrap_or(512);
+        let height = cam.and_then(|c| c.height).unwrap_or(width);
         let eye = get(|c| c.eye).unwrap_or_else(|| {
-            // A three-quarter view from the front, slightly above, far enough that the
-            // bounding sphere fits the vertical field of view.
-            let half = match projection {
-                Projection::Perspective { fov_y_degrees } => {
-                    (fov_y_degrees.to_radians() / 2.0).sin()
-                }
-                Projection::Orthographic { .. } => 0.25,
-            };
+            // A three-quarter view from the front, slightly above, just far enough that the
+            // bounding box's corners fit the view with a 6% margin (the bounding sphere
+            // framed flat data loosely).
             let dir = DVec3::new(0.35, -1.0, 0.55).normalize();
-            target + dir * (radius * 1.08 / half.max(1e-3))
+            let distance = match projection {
+                Projection::Perspective { fov_y_degrees } => framing_distance(
+                    data,
+                    target,
+                    dir,
+                    up,
+                    (fov_y_degrees.to_radians() / 2.0).tan(),
+                    f64::from(width) / f64::from(height),
+                ),
+                Projection::Orthographic { .. } => 4.0 * radius,
+            };
+            target + dir * distance
         });
         let projection = match (projection, ortho) {
             (Projection::Orthographic { .. }, None) | (Projection::Perspective { .. }, _) => {
@@ -181,8 +189,6 @@ impl SceneFile {
             }
             (Projection::Orthographic { height }, Some(_)) => Projection::Orthographic { height },
         };
-        let width = cam.and_then(|c| c.width).unwrap_or(512);
-        let height = cam.and_then(|c| c.height).unwrap_or(width);
         let camera = Camera::new(eye, target, up, projection, width, height)
             .context("camera: invalid settings")?;
 
@@ -273,6 +279,38 @@ fn band_message(e: &TransferError) -> String {
 fn quantile(sorted: &[f64], q: f64) -> f64 {
     let k = ((sorted.len() - 1) as f64 * q).round() as usize;
     sorted[k.min(sorted.len() - 1)]
+}
+
+/// The distance from `target` along `dir` at which every corner of the data's bounding box
+/// is inside a perspective view with half-height `tan_half` (and aspect `aspect`), with a 6%
+/// margin; at least far enough that the eye is outside the box's bounding sphere.
+fn framing_distance(
+    data: &DataSummary<'_>,
+    target: DVec3,
+    dir: DVec3,
+    up: DVec3,
+    tan_half: f64,
+    aspect: f64,
+) -> f64 {
+    let forward = -dir;
+    let right = forward.cross(up).normalize_or(DVec3::X);
+    let true_up = right.cross(forward);
+    let (tan_y, tan_x) = (tan_half / 1.06, tan_half * aspect / 1.06);
+    let radius = ((data.hi - data.lo).length() * 0.5).max(1e-12);
+    let mut distance = radius * 1.05;
+    for k in 0..8 {
+        let corner = DVec3::new(
+            if k & 1 == 0 { data.lo.x } else { data.hi.x },
+            if k & 2 == 0 { data.lo.y } else { data.hi.y },
+            if k & 4 == 0 { data.lo.z } else { data.hi.z },
+        ) - target;
+        // The corner's depth in front of the eye is `distance + corner·forward`.
+        let depth_offset = corner.dot(forward);
+        distance = distance
+            .max(corner.dot(right).abs() / tan_x - depth_offset)
+            .max(corner.dot(true_up).abs() / tan_y - depth_offset);
+    }
+    distance
 }
 
 /// The default transfer function: a glowing ramp over the upper part of the value
@@ -415,9 +453,25 @@ color = [0.0, 0.0, 0.0]
     fn defaults_frame_the_data() {
         let values: Vec<f64> = (0..100).map(f64::from).collect();
         let s = SceneFile::default().resolve(&data(&values)).unwrap();
-        assert!(
-            (s.camera.eye().length() - 3f64.sqrt() * 1.08 / 15f64.to_radians().sin()).abs() < 1e-9
-        );
+        // Every corner of the box projects inside the image, and one of them touches the
+        // 6% margin (the framing is tight).
+        let cam = &s.camera;
+        let (mut inside, mut widest) = (true, 0.0f64);
+        for k in 0..8 {
+            let c = DVec3::new(
+                if k & 1 == 0 { -1.0 } else { 1.0 },
+                if k & 2 == 0 { -1.0 } else { 1.0 },
+                if k & 4 == 0 { -1.0 } else { 1.0 },
+            );
+            let [x, y] = cam.camera_to_screen(cam.world_to_camera(c));
+            let (nx, ny) = (
+                (2.0 * x / f64::from(cam.width()) - 1.0).abs(),
+                (2.0 * y / f64::from(cam.height()) - 1.0).abs(),
+            );
+            inside &= nx < 1.0 && ny < 1.0;
+            widest = widest.max(nx).max(ny);
+        }
+        assert!(inside && (widest - 1.0 / 1.06).abs() < 1e-9, "{widest}");
         assert!(s.transfer.band_index(99.0).is_some());
         assert!(s.transfer.band_index(10.0).is_none());
         let constant = SceneFile::default().resolve(&data(&[2.0; 5])).unwrap();
