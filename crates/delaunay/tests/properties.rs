@@ -2,7 +2,7 @@
 //! spheres on small sets, and insertion-order independence in general position.
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
+use proptest::test_runner::Config;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tetcloud_delaunay::{
@@ -13,13 +13,7 @@ use tetcloud_geom::{insphere, DVec3, SphereSide};
 /// Seeded and CI-sized by default; `TETCLOUD_SOAK_CASES=N` and `TETCLOUD_SOAK_SEED=S` run a
 /// longer soak with another seed.
 fn config(cases: u32) -> Config {
-    let env = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<u64>().ok());
-    Config {
-        cases: env("TETCLOUD_SOAK_CASES").map_or(cases, |n| n as u32),
-        rng_seed: RngSeed::Fixed(env("TETCLOUD_SOAK_SEED").unwrap_or(0x7e7c_10d0)),
-        failure_persistence: None,
-        ..Config::default()
-    }
+    tetcloud_testkit::proptest_config(cases, 0x7e7c_10d0)
 }
 
 fn rng(seed: u64) -> ChaCha8Rng {

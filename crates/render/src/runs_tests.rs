@@ -52,7 +52,7 @@ fn transfer(layout: u8, mode: ColorMode) -> TransferFunction {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(tetcloud_testkit::proptest_config(48, 0x5eed_f00d))]
 
     /// Random Delaunay meshes and views (outside and inside the hull, perspective and
     /// orthographic), one band or two (contiguous or with a gap), constant colours (depth

@@ -6,6 +6,20 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tetcloud_geom::DVec3;
 
+/// A seeded proptest configuration with `cases` cases and seed `seed` (so CI runs are
+/// reproducible), overridden by the environment for longer soaks: `TETCLOUD_SOAK_CASES=N`
+/// and `TETCLOUD_SOAK_SEED=S`. Failures are not persisted to files.
+#[must_use]
+pub fn proptest_config(cases: u32, seed: u64) -> proptest::test_runner::Config {
+    let env = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<u64>().ok());
+    proptest::test_runner::Config {
+        cases: env("TETCLOUD_SOAK_CASES").map_or(cases, |n| n as u32),
+        rng_seed: proptest::test_runner::RngSeed::Fixed(env("TETCLOUD_SOAK_SEED").unwrap_or(seed)),
+        failure_persistence: None,
+        ..proptest::test_runner::Config::default()
+    }
+}
+
 /// The generator every test input is drawn from.
 #[must_use]
 pub fn rng(seed: u64) -> ChaCha8Rng {

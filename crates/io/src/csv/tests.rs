@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config as ProptestConfig, RngSeed};
+use proptest::test_runner::Config as ProptestConfig;
 use tetcloud_geom::DVec3;
 
 use super::records::Splitter;
@@ -812,11 +812,7 @@ fn csv_text(rows: &[(DVec3, f64)]) -> String {
 }
 
 fn config(cases: u32, seed: u64) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        rng_seed: RngSeed::Fixed(seed),
-        ..ProptestConfig::default()
-    }
+    tetcloud_testkit::proptest_config(cases, seed)
 }
 
 /// Finite doubles of every magnitude, including subnormals and signed zeros.

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config as ProptestConfig, RngSeed};
+use proptest::test_runner::Config as ProptestConfig;
 use tetcloud_geom::{DVec3, TetMesh, NO_NEIGHBOR};
 
 use super::*;
@@ -249,11 +249,7 @@ fn readers_reject_other_files_with_a_line() {
 }
 
 fn config(cases: u32, seed: u64) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        rng_seed: RngSeed::Fixed(seed),
-        ..ProptestConfig::default()
-    }
+    tetcloud_testkit::proptest_config(cases, seed)
 }
 
 /// Finite doubles of every magnitude, including subnormals and signed zeros.
