@@ -45,9 +45,8 @@ pub(crate) struct Tent {
     pub edges: [Affine; 4],
     /// Silhouette edges (3 or 4).
     pub n_edges: usize,
-    /// The exact piece through the thick point.
-    pub peak: Segment,
-    /// That ray's world length inside the cell and `f` at its entry and exit.
+    /// The ray through the thick point: its world length inside the cell and `f` at its
+    /// entry and exit.
     pub peak_ray: (f64, f64, f64),
 }
 
@@ -60,13 +59,7 @@ pub(crate) enum TentSetup {
 }
 
 /// The tent of the tetrahedron of `setup` (whose [`CellSetup::small_tet`] is `tet`).
-pub(crate) fn tent(
-    setup: &CellSetup,
-    tet: &SmallTet<'_>,
-    view: &View,
-    tf: &TransferFunction,
-    kernels: &[Option<BandKernel>],
-) -> TentSetup {
+pub(crate) fn tent(setup: &CellSetup, tet: &SmallTet<'_>, view: &View) -> TentSetup {
     let (proj, _) = setup.hull();
     let [a, b, c, d] = match proj {
         &[a, b, c, d] => [a, b, c, d],
@@ -136,7 +129,6 @@ pub(crate) fn tent(
     TentSetup::Tent(Tent {
         edges,
         n_edges,
-        peak: integrate_segment_with(tf, kernels, len, f_in, f_out),
         peak_ray: (len, f_in, f_out),
     })
 }
@@ -188,10 +180,17 @@ impl Tent {
         w.max(0.0)
     }
 
-    /// The interpolated piece at weight `w` (Shirley–Tuchman's `I` and `T`).
+    /// The exact piece through the thick point.
+    pub fn peak(&self, tf: &TransferFunction, kernels: &[Option<BandKernel>]) -> Segment {
+        let (len, f_in, f_out) = self.peak_ray;
+        integrate_segment_with(tf, kernels, len, f_in, f_out)
+    }
+
+    /// The piece interpolated at weight `w` from the thick point's `peak` (Shirley–Tuchman's
+    /// `I` and `T`).
     #[inline(always)]
-    pub fn piece(&self, w: f64) -> Segment {
-        let (i, t) = (self.peak.emitted, self.peak.transmittance);
+    pub fn piece(peak: &Segment, w: f64) -> Segment {
+        let (i, t) = (peak.emitted, peak.transmittance);
         Segment {
             emitted: [w * i[0], w * i[1], w * i[2]],
             transmittance: [

@@ -450,7 +450,7 @@ fn render_tile<M: ConvexCells + ?Sized>(
             .band_index(lo)
             .is_some_and(|b| hi < tf.bands()[b].range[1]);
         if let (true, true, Some(tet)) = (options.fast, homogeneous, setup.small_tet()) {
-            if let TentSetup::Tent(t) = tent(setup, &tet, view, tf, kernels) {
+            if let TentSetup::Tent(t) = tent(setup, &tet, view) {
                 match kernel {
                     Some((band, kern)) if accumulate => {
                         // Grey band, constant colour: the optical depth is interpolated and
@@ -469,7 +469,9 @@ fn render_tile<M: ConvexCells + ?Sized>(
                             buf.end_fragment(p, thr);
                         });
                     }
-                    _ => total += scan_tent(&t, setup, rect, scan, buf, kernels, mode, thr),
+                    _ => {
+                        total += scan_tent(&t, tf, setup, rect, scan, buf, kernels, mode, thr);
+                    }
                 }
                 return;
             }
@@ -677,6 +679,7 @@ fn accumulate_fragment(
 #[allow(clippy::too_many_arguments)]
 fn scan_tent(
     t: &Tent,
+    tf: &TransferFunction,
     setup: &CellSetup,
     rect: PixelRect,
     scan: &TileScan,
@@ -686,6 +689,7 @@ fn scan_tent(
     thr: f64,
 ) -> u64 {
     let tile = scan.rect;
+    let peak = t.peak(tf, kernels);
     let mut n = 0;
     for j in rect.y0..rect.y1 {
         let Some((x0, x1)) = setup.row_span(rect, j) else {
@@ -698,7 +702,7 @@ fn scan_tent(
             let p = row + (i - tile.x0) as usize;
             if w > 0.0 && (thr <= 0.0 || buf.is_live_with_run(p, thr)) {
                 buf.flush(p, kernels);
-                buf.add(p, &t.piece(w), mode);
+                buf.add(p, &Tent::piece(&peak, w), mode);
                 buf.end_fragment(p, thr);
                 n += 1;
             }
