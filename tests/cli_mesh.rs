@@ -1,20 +1,10 @@
 //! End-to-end tests of the `tetcloud` binary on the shipped data: what a user types.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
 use tetcloud_delaunay::{check_delaunay, check_topology};
 use tetcloud_geom::TetMesh;
 
-fn tetcloud() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_tetcloud"))
-}
-
-fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("data")
-        .join(name)
-}
+mod common;
+use common::{data, tetcloud};
 
 #[test]
 fn mesh_writes_a_valid_delaunay_vtu_and_vtk() {

@@ -2,31 +2,10 @@
 
 #![allow(clippy::unwrap_used)]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-fn tetcloud() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_tetcloud"))
-}
-
-fn root(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
-
-fn run(args: &[&str], out_png: &Path) -> Output {
-    let out = tetcloud()
-        .args(args)
-        .arg("-o")
-        .arg(out_png)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
+mod common;
+use common::{root, run_ok, tetcloud};
 
 fn pixels(path: &Path) -> image::RgbaImage {
     image::open(path).unwrap().to_rgba8()
@@ -51,18 +30,13 @@ fn render_writes_png_and_exr_and_fast_mode_is_close() {
         scene.to_str().unwrap(),
         "--timings",
     ];
-    let out = tetcloud()
-        .args(args)
-        .arg("-o")
-        .arg(&exact)
-        .arg("--exr")
-        .arg(&exr)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = run_ok(
+        tetcloud()
+            .args(args)
+            .arg("-o")
+            .arg(&exact)
+            .arg("--exr")
+            .arg(&exr),
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     let first = stdout.lines().next().unwrap_or_default();
@@ -71,9 +45,7 @@ fn render_writes_png_and_exr_and_fast_mode_is_close() {
         "{stdout}"
     );
     assert!(std::fs::metadata(&exr).unwrap().len() > 1000);
-    let mut fast_args = args.to_vec();
-    fast_args.push("--fast");
-    run(&fast_args, &fast);
+    run_ok(tetcloud().args(args).arg("--fast").arg("-o").arg(&fast));
     let (a, b) = (pixels(&exact), pixels(&fast));
     assert_eq!(a.dimensions(), (500, 500));
     assert_eq!(a.dimensions(), b.dimensions());

@@ -125,13 +125,23 @@ fn emit(c: f64, sigma: f64, depth: f64) -> (f64, f64) {
 #[must_use]
 #[inline]
 pub(crate) fn expm1_nonpositive(x: f64) -> f64 {
-    let x = x.max(-40.0);
-    let t = x * EXPM1_INV_LN2 + EXPM1_ROUND;
-    let k = t - EXPM1_ROUND;
-    let r = (x - k * EXPM1_LN2_HI) - k * EXPM1_LN2_LO;
-    let c = &EXPM1_TAYLOR;
-    // Estrin's scheme: four dependent steps instead of Horner's twelve (the lane version's
-    // latency bounds the mixture option's pixel pass).
+    // One implementation: the lane version on a splat (the same instructions at one width).
+    expm1_nonpositive_lanes(wide::f64x4::splat(x)).to_array()[0]
+}
+
+/// [`expm1_nonpositive`] on four lanes.
+#[must_use]
+#[inline(always)]
+pub(crate) fn expm1_nonpositive_lanes(x: wide::f64x4) -> wide::f64x4 {
+    use wide::{f64x4 as V, u64x4 as U};
+    // `max` with the constant second maps NaN to −40.
+    let x = x.fast_max(V::splat(-40.0));
+    let t = x * V::splat(EXPM1_INV_LN2) + V::splat(EXPM1_ROUND);
+    let k = t - V::splat(EXPM1_ROUND);
+    let r = (x - k * V::splat(EXPM1_LN2_HI)) - k * V::splat(EXPM1_LN2_LO);
+    let c = EXPM1_TAYLOR.map(V::splat);
+    // Estrin's scheme: four dependent steps instead of Horner's twelve (its latency bounds
+    // the mixture option's pixel pass).
     let r2 = r * r;
     let r4 = r2 * r2;
     let b0 = (c[0] + c[1] * r) + (c[2] + c[3] * r) * r2;
@@ -140,30 +150,6 @@ pub(crate) fn expm1_nonpositive(x: f64) -> f64 {
     let q = (b0 + b1 * r4) + b2 * (r4 * r4);
     let p = r + r2 * q;
     // 2^k from the integer in t's low bits (k ∈ [−58, 0], so the exponent stays normal).
-    let k_bits = t.to_bits().wrapping_sub(EXPM1_ROUND.to_bits());
-    let scale = f64::from_bits(k_bits.wrapping_add(1023) << 52);
-    scale * p + (scale - 1.0)
-}
-
-/// [`expm1_nonpositive`] on four lanes, with the same operations in the same order (so the
-/// same bits per lane).
-#[must_use]
-#[inline(always)]
-pub(crate) fn expm1_nonpositive_lanes(x: wide::f64x4) -> wide::f64x4 {
-    use wide::{f64x4 as V, u64x4 as U};
-    // `max` maps NaN to −40, as f64::max does.
-    let x = x.fast_max(V::splat(-40.0));
-    let t = x * V::splat(EXPM1_INV_LN2) + V::splat(EXPM1_ROUND);
-    let k = t - V::splat(EXPM1_ROUND);
-    let r = (x - k * V::splat(EXPM1_LN2_HI)) - k * V::splat(EXPM1_LN2_LO);
-    let c = EXPM1_TAYLOR.map(V::splat);
-    let r2 = r * r;
-    let r4 = r2 * r2;
-    let b0 = (c[0] + c[1] * r) + (c[2] + c[3] * r) * r2;
-    let b1 = (c[4] + c[5] * r) + (c[6] + c[7] * r) * r2;
-    let b2 = (c[8] + c[9] * r) + (c[10] + c[11] * r) * r2;
-    let q = (b0 + b1 * r4) + b2 * (r4 * r4);
-    let p = r + r2 * q;
     let k_bits = t.to_bits() - U::splat(EXPM1_ROUND.to_bits());
     let scale = V::from_bits((k_bits + U::splat(1023)) << 52u32);
     scale * p + (scale - V::ONE)
@@ -418,7 +404,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn expm1_lanes_match_scalar_bitwise() {
+    fn expm1_lanes_match_one_lane_at_a_time() {
         let mut x = -45.0f64;
         while x <= 0.0 {
             let xs = [x, x * 0.5, -x * x * 1e-9, -1e-300];
