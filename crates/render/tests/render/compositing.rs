@@ -51,29 +51,45 @@ fn front_to_back_equals_back_to_front() {
     }
 }
 
+/// Every path — general, both fused kernels, the fast mode's tents — gives the same bits at
+/// any thread count.
 #[test]
 fn bit_identical_at_one_and_many_threads() {
     let (mesh, values, order, cam) = scene();
-    let tf = test_tf(ColorMode::Mixture);
     let c = cam.camera();
-    let opts = RenderOptions {
-        tile_size: 16,
-        ..RenderOptions::default()
-    };
-    let run = |threads: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| {
-                render(&mesh, &values, &order, &c, &tf, &opts)
-                    .unwrap()
-                    .image
-            })
-    };
-    let one = run(1);
-    assert!(one == run(4), "images differ between 1 and 4 threads");
-    assert!(one == run(3));
+    for (mode, fast) in [
+        (ColorMode::Mixture, false),
+        (ColorMode::Constant, false),
+        (ColorMode::Constant, true),
+        (ColorMode::Mixture, true),
+    ] {
+        let tf = test_tf(mode);
+        let opts = RenderOptions {
+            tile_size: 16,
+            fast,
+            ..RenderOptions::default()
+        };
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| {
+                    render(&mesh, &values, &order, &c, &tf, &opts)
+                        .unwrap()
+                        .image
+                })
+        };
+        let one = run(1);
+        assert!(
+            one == run(4),
+            "{mode:?} fast={fast}: images differ, 1 and 4 threads"
+        );
+        assert!(
+            one == run(3),
+            "{mode:?} fast={fast}: images differ, 1 and 3 threads"
+        );
+    }
 }
 
 #[test]
