@@ -92,6 +92,8 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
+        #![proptest_config(tetcloud_testkit::proptest_config(256, 0xb16_1e7))]
+
         #[test]
         fn matches_i128_where_it_fits(a in -(1i128 << 62)..(1i128 << 62), b in -(1i128 << 62)..(1i128 << 62), c in any::<i64>()) {
             let x = I384::from_i128(a).mul_i128(b).add(I384::from_i128(i128::from(c)));

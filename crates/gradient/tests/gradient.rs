@@ -2,7 +2,7 @@
 //! slivers, and normals that are never NaN.
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
+use proptest::test_runner::Config;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tetcloud_geom::{DVec3, TetMesh, NO_NEIGHBOR};
@@ -344,12 +344,7 @@ fn results_do_not_depend_on_thread_count() {
 }
 
 fn config(cases: u32) -> Config {
-    Config {
-        cases,
-        rng_seed: RngSeed::Fixed(0x9_7ad1),
-        failure_persistence: None,
-        ..Config::default()
-    }
+    tetcloud_testkit::proptest_config(cases, 0x9_7ad1)
 }
 
 proptest! {

@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
+use proptest::test_runner::Config;
 use rand::Rng;
 use tetcloud_geom::{orient3d, DVec3, Orientation, TetMesh};
 use tetcloud_order::{
@@ -394,12 +394,7 @@ fn bad_cell_meshes_are_errors() {
 }
 
 fn config(cases: u32) -> Config {
-    Config {
-        cases,
-        rng_seed: RngSeed::Fixed(0x3a70_1990),
-        failure_persistence: None,
-        ..Config::default()
-    }
+    tetcloud_testkit::proptest_config(cases, 0x3a70_1990)
 }
 
 proptest! {

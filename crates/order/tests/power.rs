@@ -9,7 +9,7 @@ use common::*;
 use num_rational::BigRational;
 use num_traits::Zero;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
+use proptest::test_runner::Config;
 use tetcloud_geom::{insphere, DVec3, Orientation, SphereSide, TetMesh};
 use tetcloud_order::{check_order, OrderError, PowerSort, SortAlgorithm, SortDirection, View};
 
@@ -351,12 +351,7 @@ fn bad_views_and_meshes_are_errors() {
 // Properties.
 
 fn config(cases: u32) -> Config {
-    Config {
-        cases,
-        rng_seed: RngSeed::Fixed(0x7e7c_0de5),
-        failure_persistence: None,
-        ..Config::default()
-    }
+    tetcloud_testkit::proptest_config(cases, 0x7e7c_0de5)
 }
 
 proptest! {

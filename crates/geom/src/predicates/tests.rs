@@ -81,12 +81,21 @@ fn sgn(v: i128) -> Orientation {
     }
 }
 
+/// The sign of `x` as −1, 0 or 1 (`f64::signum` maps ±0 to ±1).
+fn sign(x: f64) -> f64 {
+    if x == 0.0 {
+        0.0
+    } else {
+        x.signum()
+    }
+}
+
 fn small_point(r: i64) -> impl Strategy<Value = [i64; 3]> {
     [-r..=r, -r..=r, -r..=r]
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 4000, rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha, ..ProptestConfig::default() })]
+    #![proptest_config(tetcloud_testkit::proptest_config(4000, 0x9e0_0001))]
 
     #[test]
     fn orient3d_is_exact(p in [small_point(3), small_point(3), small_point(3), small_point(3)],
@@ -139,12 +148,12 @@ proptest! {
         let expected = -robust::orient3d(coord(v[0]), coord(v[1]), coord(v[2]), coord(v[3]));
         prop_assert_eq!(orient3d(v[0], v[1], v[2], v[3]), sign_of(expected));
         let ins = robust::insphere(coord(v[0]), coord(v[1]), coord(v[2]), coord(v[3]), coord(v[4]));
-        prop_assert_eq!(insphere_raw(v[0], v[1], v[2], v[3], v[4]).signum(), if ins == 0.0 { 0.0 } else { ins.signum() });
+        prop_assert_eq!(sign(insphere_raw(v[0], v[1], v[2], v[3], v[4])), sign(ins));
     }
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
+    #![proptest_config(tetcloud_testkit::proptest_config(3000, 0x9e0_0002))]
 
     /// Decimal grids (`i/49` rounded): exact differences too wide for 128-bit integers go
     /// through the 384-bit stage, which must agree with robust's expansion arithmetic.
@@ -156,9 +165,9 @@ proptest! {
     ) {
         let v: Vec<DVec3> = p.iter().map(|&q| to_vec(q, 1.0, 0.0) / denominator + DVec3::splat(shift)).collect();
         let o = robust::orient3d(coord(v[0]), coord(v[1]), coord(v[2]), coord(v[3]));
-        prop_assert_eq!(orient3d_raw(v[0], v[1], v[2], v[3]).signum(), if o == 0.0 { 0.0 } else { o.signum() });
+        prop_assert_eq!(sign(orient3d_raw(v[0], v[1], v[2], v[3])), sign(o));
         let i = robust::insphere(coord(v[0]), coord(v[1]), coord(v[2]), coord(v[3]), coord(v[4]));
-        prop_assert_eq!(insphere_raw(v[0], v[1], v[2], v[3], v[4]).signum(), if i == 0.0 { 0.0 } else { i.signum() });
+        prop_assert_eq!(sign(insphere_raw(v[0], v[1], v[2], v[3], v[4])), sign(i));
     }
 
     /// Boxes stay exactly cospherical after rounding: the exact stages must return zero.
@@ -172,7 +181,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
+    #![proptest_config(tetcloud_testkit::proptest_config(3000, 0x9e0_0003))]
 
     /// The static box filter answers exactly like the full chain, on near-degenerate and
     /// exactly degenerate points (small integers plus tiny noise, or none), at any scale.
@@ -191,6 +200,22 @@ proptest! {
         let filter = InsphereFilter::for_extent((hi - lo).max_element());
         prop_assert_eq!(filter.insphere(v[0], v[1], v[2], v[3], v[4]), insphere(v[0], v[1], v[2], v[3], v[4]));
     }
+}
+
+/// The case a CI run found (the test compared `f64::signum`, which maps 0 to 1): repeated
+/// points on an `i/49` grid give exact zeros through the wide stage.
+#[test]
+fn repeated_points_on_a_decimal_grid_are_exactly_degenerate() {
+    let a = DVec3::new(7.0, -19.0, -15.0) / 49.0;
+    assert_eq!(orient3d_raw(DVec3::ZERO, a, DVec3::ZERO, DVec3::ZERO), 0.0);
+    assert_eq!(
+        insphere_raw(DVec3::ZERO, a, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO),
+        0.0
+    );
+    assert_eq!(
+        orient3d(DVec3::ZERO, a, DVec3::ZERO, DVec3::ZERO),
+        Orientation::Zero
+    );
 }
 
 #[test]
