@@ -12,8 +12,12 @@ use tetcloud_geom::DVec3;
 #[must_use]
 pub fn proptest_config(cases: u32, seed: u64) -> proptest::test_runner::Config {
     let env = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<u64>().ok());
+    let cases = env("TETCLOUD_SOAK_CASES").map_or(cases, |n| n as u32);
     proptest::test_runner::Config {
-        cases: env("TETCLOUD_SOAK_CASES").map_or(cases, |n| n as u32),
+        cases,
+        // Rejected inputs (`prop_assume!`) grow with the cases; proptest's fixed default
+        // limit would abort long soaks.
+        max_global_rejects: cases.saturating_mul(4).max(1024),
         rng_seed: proptest::test_runner::RngSeed::Fixed(env("TETCLOUD_SOAK_SEED").unwrap_or(seed)),
         failure_persistence: None,
         ..proptest::test_runner::Config::default()
