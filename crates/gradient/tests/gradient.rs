@@ -48,19 +48,36 @@ fn linear_value(c: DVec3, p: DVec3, d: f64) -> f64 {
     s + err
 }
 
-/// Every estimator (and every tet gradient) reproduces the linear field `c·x + d`.
+/// Every estimator reproduces the linear field `c·x + d` to `tol` relative error. Exception:
+/// a tetrahedron's own gradient is only as exact as the tetrahedron is well conditioned (a
+/// random mesh's hull slivers reach 3e-11 with values rounded to `f64`), and the averaging
+/// estimators, convex combinations of their tets' gradients, may inherit that — but never
+/// more: their error stays within the worst incident tet's (up to the averaging's rounding).
 fn check_linear(mesh: &TetMesh, c: DVec3, d: f64, tol: f64) {
     let f: Vec<f64> = mesh.points.iter().map(|&p| linear_value(c, p, d)).collect();
     let rel = |g: DVec3| (g - c).length() / c.length();
     let per_tet = tet_gradients(mesh, &f).expect("valid");
     let worst_tet = per_tet.iter().map(|&g| rel(g)).fold(0.0, f64::max);
+    // The worst tet error around each vertex.
+    let mut incident = vec![0.0f64; mesh.points.len()];
+    for (t, vs) in mesh.tets.iter().enumerate() {
+        for &v in vs {
+            incident[v as usize] = incident[v as usize].max(rel(per_tet[t]));
+        }
+    }
     for e in ESTIMATORS {
         let g = vertex_gradients(mesh, &f, e).expect("valid");
-        let worst = g.iter().map(|&g| rel(g)).fold(0.0, f64::max);
-        assert!(
-            worst <= tol,
-            "{e:?}: relative error {worst:e} (worst tet {worst_tet:e})"
-        );
+        for (v, &gv) in g.iter().enumerate() {
+            let allowed = match e {
+                Estimator::LeastSquares => tol,
+                _ => tol.max(incident[v] * (1.0 + 1e-9)),
+            };
+            let err = rel(gv);
+            assert!(
+                err <= allowed,
+                "{e:?}: vertex {v}: relative error {err:e} > {allowed:e} (worst tet {worst_tet:e})"
+            );
+        }
     }
 }
 
