@@ -41,9 +41,9 @@ pub struct RenderArgs {
     /// Print the time of each phase; the `render:` line is the frame itself.
     #[arg(long)]
     pub timings: bool,
-    /// The paper's approximate mode: each tetrahedron is integrated exactly only through its
-    /// thickest point and interpolated across its projection (Shirley–Tuchman). Faster, with
-    /// errors of a few /255 at silhouettes (README: "Fast mode").
+    /// The paper's approximate mode: a tetrahedron inside one band is integrated exactly only
+    /// through its thickest point and interpolated across its projection (Shirley–Tuchman);
+    /// others are exact. On the paper's scene: RMSE 0.8/255, at most 10/255 (README).
     #[arg(long)]
     pub fast: bool,
 }
