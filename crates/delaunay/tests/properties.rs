@@ -3,8 +3,7 @@
 
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use rand::Rng;
 use tetcloud_delaunay::{
     check_delaunay, check_topology, triangulate, DelaunayError, Triangulation,
 };
@@ -16,15 +15,11 @@ fn config(cases: u32) -> Config {
     tetcloud_testkit::proptest_config(cases, 0x7e7c_10d0)
 }
 
-fn rng(seed: u64) -> ChaCha8Rng {
-    ChaCha8Rng::seed_from_u64(seed)
-}
+use tetcloud_testkit::rng;
 
+/// `n` points uniform in the unit cube.
 fn uniform(n: usize, seed: u64) -> Vec<DVec3> {
-    let mut r = rng(seed);
-    (0..n)
-        .map(|_| DVec3::new(r.gen(), r.gen(), r.gen()))
-        .collect()
+    tetcloud_testkit::random_points(seed, n, 0.5, DVec3::splat(0.5))
 }
 
 fn lattice(nx: usize, ny: usize, nz: usize, jitter: f64, seed: u64) -> Vec<DVec3> {
@@ -46,20 +41,9 @@ fn lattice(nx: usize, ny: usize, nz: usize, jitter: f64, seed: u64) -> Vec<DVec3
     pts
 }
 
+/// `n` points on the unit sphere (rounded, so nearly cospherical).
 fn sphere(n: usize, seed: u64) -> Vec<DVec3> {
-    let mut r = rng(seed);
-    (0..n)
-        .map(|_| loop {
-            let p = DVec3::new(
-                r.gen_range(-1.0..1.0),
-                r.gen_range(-1.0..1.0),
-                r.gen_range(-1.0..1.0),
-            );
-            if p.length_squared() > 1e-3 && p.length_squared() <= 1.0 {
-                break p.normalize();
-            }
-        })
-        .collect()
+    tetcloud_testkit::sphere_points(seed, n, 1.0)
 }
 
 /// Exactly cospherical points: integer solutions of x² + y² + z² = 25·k².
