@@ -214,50 +214,8 @@ impl KeyBound {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use num_rational::BigRational;
     use num_traits::{Signed, ToPrimitive};
-
-    type Q = BigRational;
-
-    fn q(x: f64) -> Q {
-        Q::from_float(x).expect("finite")
-    }
-
-    fn qv(p: DVec3) -> [Q; 3] {
-        [q(p.x), q(p.y), q(p.z)]
-    }
-
-    fn sub(a: &[Q; 3], b: &[Q; 3]) -> [Q; 3] {
-        [&a[0] - &b[0], &a[1] - &b[1], &a[2] - &b[2]]
-    }
-
-    fn dot(a: &[Q; 3], b: &[Q; 3]) -> Q {
-        &a[0] * &b[0] + &a[1] * &b[1] + &a[2] * &b[2]
-    }
-
-    fn det3(r: &[[Q; 3]; 3]) -> Q {
-        &r[0][0] * (&r[1][1] * &r[2][2] - &r[1][2] * &r[2][1])
-            - &r[0][1] * (&r[1][0] * &r[2][2] - &r[1][2] * &r[2][0])
-            + &r[0][2] * (&r[1][0] * &r[2][1] - &r[1][1] * &r[2][0])
-    }
-
-    fn exact_center(p: [DVec3; 4]) -> [Q; 3] {
-        let p: Vec<[Q; 3]> = p.iter().map(|&x| qv(x)).collect();
-        let two = q(2.0);
-        let rows: [[Q; 3]; 3] = std::array::from_fn(|i| {
-            let d = sub(&p[i + 1], &p[0]);
-            [&two * &d[0], &two * &d[1], &two * &d[2]]
-        });
-        let rhs: [Q; 3] = std::array::from_fn(|i| dot(&p[i + 1], &p[i + 1]) - dot(&p[0], &p[0]));
-        let det = det3(&rows);
-        std::array::from_fn(|col| {
-            let mut m = rows.clone();
-            for (r, row) in m.iter_mut().enumerate() {
-                row[col] = rhs[r].clone();
-            }
-            det3(&m) / &det
-        })
-    }
+    use tetcloud_testkit::exact::{circumcenter as exact_center, dot, q, qv, sub, Q};
 
     /// `|a − b| ≤ bound`, exactly.
     fn within(a: &Q, b: &Q, bound: f64) -> bool {

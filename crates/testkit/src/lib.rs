@@ -79,3 +79,65 @@ pub fn slab_points(seed: u64, n: usize, thickness: f64) -> Vec<DVec3> {
         })
         .collect()
 }
+
+/// Exact rational arithmetic on `f64` input, for oracles (every `f64` is a rational).
+pub mod exact {
+    use num_rational::BigRational;
+    use tetcloud_geom::DVec3;
+
+    /// An exact rational.
+    pub type Q = BigRational;
+
+    /// `x` exactly.
+    #[must_use]
+    pub fn q(x: f64) -> Q {
+        Q::from_float(x).expect("finite")
+    }
+
+    /// `p` exactly.
+    #[must_use]
+    pub fn qv(p: DVec3) -> [Q; 3] {
+        [q(p.x), q(p.y), q(p.z)]
+    }
+
+    /// `a − b`.
+    #[must_use]
+    pub fn sub(a: &[Q; 3], b: &[Q; 3]) -> [Q; 3] {
+        [&a[0] - &b[0], &a[1] - &b[1], &a[2] - &b[2]]
+    }
+
+    /// `a · b`.
+    #[must_use]
+    pub fn dot(a: &[Q; 3], b: &[Q; 3]) -> Q {
+        &a[0] * &b[0] + &a[1] * &b[1] + &a[2] * &b[2]
+    }
+
+    /// The determinant of the rows `r`.
+    #[must_use]
+    pub fn det3(r: &[[Q; 3]; 3]) -> Q {
+        &r[0][0] * (&r[1][1] * &r[2][2] - &r[1][2] * &r[2][1])
+            - &r[0][1] * (&r[1][0] * &r[2][2] - &r[1][2] * &r[2][0])
+            + &r[0][2] * (&r[1][0] * &r[2][1] - &r[1][1] * &r[2][0])
+    }
+
+    /// The exact circumcentre of a non-flat tetrahedron: solves
+    /// `2(p_i − p_0)·C = |p_i|² − |p_0|²` by Cramer's rule.
+    #[must_use]
+    pub fn circumcenter(p: [DVec3; 4]) -> [Q; 3] {
+        let p: Vec<[Q; 3]> = p.iter().map(|&x| qv(x)).collect();
+        let two = q(2.0);
+        let rows: [[Q; 3]; 3] = std::array::from_fn(|i| {
+            let d = sub(&p[i + 1], &p[0]);
+            [&two * &d[0], &two * &d[1], &two * &d[2]]
+        });
+        let rhs: [Q; 3] = std::array::from_fn(|i| dot(&p[i + 1], &p[i + 1]) - dot(&p[0], &p[0]));
+        let det = det3(&rows);
+        std::array::from_fn(|col| {
+            let mut m = rows.clone();
+            for (r, row) in m.iter_mut().enumerate() {
+                row[col] = rhs[r].clone();
+            }
+            det3(&m) / &det
+        })
+    }
+}
