@@ -8,58 +8,22 @@
 
 use std::time::Instant;
 
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use tetcloud_geom::DVec3;
 use tetcloud_order::{PowerSort, SortDirection, View};
-use tetcloud_render::{
-    render, Band, Camera, ColorMode, Projection, RenderOptions, TransferFunction,
-};
+use tetcloud_render::{render, ColorMode, RenderOptions};
 
-fn torus(p: DVec3) -> f64 {
-    let d2 = ((p.x * p.x + p.y * p.y).sqrt() - 0.5).powi(2) + p.z * p.z;
-    (-d2 / 0.1).exp()
-}
+#[path = "../benches/common/scenes.rs"]
+mod scenes;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let scene = args.get(1).map_or("paper", String::as_str);
     let runs: usize = args.get(2).map_or(20, |s| s.parse().unwrap());
     let (pts, eye, size) = match scene {
-        "big" => {
-            let mut rng = ChaCha8Rng::seed_from_u64(1);
-            let pts: Vec<DVec3> = (0..160_000)
-                .map(|_| {
-                    DVec3::new(
-                        rng.gen_range(-1.0..1.0),
-                        rng.gen_range(-1.0..1.0),
-                        rng.gen_range(-1.0..1.0),
-                    )
-                })
-                .collect();
-            (pts, DVec3::new(0.73, -4.14, 2.6), 1024)
-        }
-        _ => {
-            let n = if scene == "small" { 9 } else { 17 };
-            let g: Vec<f64> = (0..n)
-                .map(|i| -1.0 + 2.0 * f64::from(i) / f64::from(n - 1))
-                .collect();
-            let mut pts = Vec::new();
-            for &x in &g {
-                for &y in &g {
-                    for &z in &g {
-                        pts.push(DVec3::new(x, y, z));
-                    }
-                }
-            }
-            let size = if scene == "small" { 200 } else { 500 };
-            let eye = DVec3::new(0.729_322_346_201_107_5, -4.136_192_562_651_273, 2.6);
-            (pts, eye, size)
-        }
+        "big" => (scenes::random_points(), scenes::BIG_EYE, 1024),
+        "small" => (scenes::lattice_points(9), scenes::PAPER_EYE, 200),
+        _ => (scenes::lattice_points(17), scenes::PAPER_EYE, 500),
     };
-    let tri = tetcloud_delaunay::triangulate(pts).unwrap();
-    let mesh = tri.mesh;
-    let values: Vec<f64> = mesh.points.iter().map(|&p| torus(p)).collect();
+    let (mesh, values) = scenes::mesh(pts);
     let sorter = PowerSort::new(&mesh).unwrap();
     let view = View::perspective(eye).unwrap();
     let (mut best_order, mut sorted) = (f64::INFINITY, None);
@@ -77,28 +41,13 @@ fn main() {
     let sorted = sorted.unwrap();
     println!("order: min {:.2} ms; {:?}", best_order * 1e3, sorted.stats);
     let order = sorted.cells;
-    let cam = Camera::new(
-        eye,
-        DVec3::ZERO,
-        DVec3::Z,
-        Projection::Perspective {
-            fov_y_degrees: 30.0,
-        },
-        size,
-        size,
-    )
-    .unwrap();
-    let tf = TransferFunction::new(
-        vec![Band::new([0.1, 1.01], [1.0, 0.6, 0.25], [0.0, 1.0])],
-        2.0,
-        // MIXTURE=1: the mixture option (the general path, no depth runs).
-        if std::env::var("MIXTURE").is_ok() {
-            ColorMode::Mixture
-        } else {
-            ColorMode::Constant
-        },
-    )
-    .unwrap();
+    let cam = scenes::camera(eye, size);
+    // MIXTURE=1: the mixture option (the general path, no depth runs).
+    let tf = scenes::transfer(if std::env::var("MIXTURE").is_ok() {
+        ColorMode::Mixture
+    } else {
+        ColorMode::Constant
+    });
     let mut opts = RenderOptions::default();
     if let Some(ts) = std::env::var("TILE").ok().and_then(|s| s.parse().ok()) {
         opts.tile_size = ts;
