@@ -24,26 +24,7 @@ fn bench(c: &mut Criterion) {
     let pts = common::random_points(1, n_points, 1.0, DVec3::ZERO);
     let mesh = tetcloud_delaunay::triangulate(pts).expect("mesh").mesh;
     eprintln!("delaunay mesh: {} tets", mesh.num_tets());
-    let views = [
-        (
-            "outside",
-            View::Perspective {
-                eye: DVec3::new(3.0, 2.0, 2.5),
-            },
-        ),
-        (
-            "inside",
-            View::Perspective {
-                eye: DVec3::new(0.1, -0.2, 0.05),
-            },
-        ),
-        (
-            "ortho",
-            View::Orthographic {
-                direction: DVec3::new(-0.3, 1.0, -0.4),
-            },
-        ),
-    ];
+    let views = common::timing_views();
     let mut g = c.benchmark_group("order_1M_tets");
     g.sample_size(10).measurement_time(Duration::from_secs(4));
     g.bench_function("prepare (circumspheres, adjacency check)", |b| {

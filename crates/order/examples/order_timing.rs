@@ -4,12 +4,15 @@
 //! `cargo run --release -p tetcloud-order --example order_timing -- [points] [repeats]`
 #![allow(missing_docs)]
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use std::time::Instant;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tetcloud_geom::{simplex::circumsphere, DVec3};
-use tetcloud_order::{CellMesh, Mpvo, PowerSort, SortAlgorithm, SortDirection, View};
+use tetcloud_order::{CellMesh, Mpvo, PowerSort, SortAlgorithm, SortDirection};
 
 fn min_ms(repeats: usize, mut f: impl FnMut()) -> f64 {
     (0..repeats)
@@ -38,26 +41,7 @@ fn main() {
     let t = Instant::now();
     let sorter = PowerSort::new(&mesh).expect("valid");
     println!("prepare: {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
-    let views = [
-        (
-            "outside",
-            View::Perspective {
-                eye: DVec3::new(3.0, 2.0, 2.5),
-            },
-        ),
-        (
-            "inside",
-            View::Perspective {
-                eye: DVec3::new(0.1, -0.2, 0.05),
-            },
-        ),
-        (
-            "ortho",
-            View::Orthographic {
-                direction: DVec3::new(-0.3, 1.0, -0.4),
-            },
-        ),
-    ];
+    let views = common::timing_views();
     for alg in [SortAlgorithm::Radix, SortAlgorithm::ParallelComparison] {
         let s = sorter.clone().with_algorithm(alg);
         for (name, view) in &views {

@@ -7,6 +7,32 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use tetcloud_geom::{insphere, orient3d, DVec3, Orientation, SphereSide, TetMesh, NO_NEIGHBOR};
 
+/// The views the order bench and `examples/order_timing.rs` time: an eye outside the unit
+/// cube, one inside it, and an orthographic direction.
+pub fn timing_views() -> [(&'static str, tetcloud_order::View); 3] {
+    use tetcloud_order::View;
+    [
+        (
+            "outside",
+            View::Perspective {
+                eye: DVec3::new(3.0, 2.0, 2.5),
+            },
+        ),
+        (
+            "inside",
+            View::Perspective {
+                eye: DVec3::new(0.1, -0.2, 0.05),
+            },
+        ),
+        (
+            "ortho",
+            View::Orthographic {
+                direction: DVec3::new(-0.3, 1.0, -0.4),
+            },
+        ),
+    ]
+}
+
 /// Fills `neighbors` by matching faces; tets must already be positive.
 pub fn with_adjacency(points: Vec<DVec3>, tets: Vec<[u32; 4]>) -> TetMesh {
     TetMesh::from_tets(points, tets)
