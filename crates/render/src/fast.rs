@@ -50,20 +50,13 @@ pub(crate) struct Tent {
     pub peak_ray: (f64, f64, f64),
 }
 
-/// How a cell is drawn in the approximate mode.
-pub(crate) enum TentSetup {
-    /// By its tent.
-    Tent(Tent),
-    /// Exactly (the tent does not apply).
-    Exact,
-}
-
-/// The tent of the tetrahedron of `setup` (whose [`CellSetup::small_tet`] is `tet`).
-pub(crate) fn tent(setup: &CellSetup, tet: &SmallTet<'_>, view: &View) -> TentSetup {
+/// The tent of the tetrahedron of `setup` (whose [`CellSetup::small_tet`] is `tet`), or
+/// `None` when it does not apply and the cell is rendered exactly.
+pub(crate) fn tent(setup: &CellSetup, tet: &SmallTet<'_>, view: &View) -> Option<Tent> {
     let (proj, _) = setup.hull();
     let [a, b, c, d] = match proj {
         &[a, b, c, d] => [a, b, c, d],
-        _ => return TentSetup::Exact,
+        _ => return None,
     };
     let p = [a, b, c, d];
     let side = |i: usize, j: usize, k: usize| orient2d(p[i], p[j], p[k]);
@@ -85,13 +78,11 @@ pub(crate) fn tent(setup: &CellSetup, tet: &SmallTet<'_>, view: &View) -> TentSe
     } else {
         // Class 2: two projected edges cross properly; the silhouette alternates their ends.
         let pairs = [([0, 1], [2, 3]), ([0, 2], [1, 3]), ([0, 3], [1, 2])];
-        let Some(([i, j], [k, l])) = pairs.into_iter().find(|&([i, j], [k, l])| {
+        let ([i, j], [k, l]) = pairs.into_iter().find(|&([i, j], [k, l])| {
             let (s1, s2) = (side(i, j, k), side(i, j, l));
             let (s3, s4) = (side(k, l, i), side(k, l, j));
             [s1, s2, s3, s4].iter().all(|&s| s != Orientation::Zero) && s1 != s2 && s3 != s4
-        }) else {
-            return TentSetup::Exact;
-        };
+        })?;
         let (pi, pj, pk, pl) = (p[i], p[j], p[k], p[l]);
         // P = pi + s·(pj − pi) with s from the crossing of the two lines.
         let r = [pj[0] - pi[0], pj[1] - pi[1]];
@@ -99,7 +90,7 @@ pub(crate) fn tent(setup: &CellSetup, tet: &SmallTet<'_>, view: &View) -> TentSe
         let den = r[0] * q[1] - r[1] * q[0];
         let s = ((pk[0] - pi[0]) * q[1] - (pk[1] - pi[1]) * q[0]) / den;
         if !(s > 0.0 && s < 1.0) {
-            return TentSetup::Exact;
+            return None;
         }
         silhouette = [pi, pk, pj, pl];
         n_edges = 4;
@@ -114,7 +105,7 @@ pub(crate) fn tent(setup: &CellSetup, tet: &SmallTet<'_>, view: &View) -> TentSe
         let at = |x: f64, y: f64| ex * (y - u[1]) - ey * (x - u[0]);
         let scale = at(peak[0], peak[1]);
         if scale == 0.0 || !scale.is_finite() {
-            return TentSetup::Exact;
+            return None;
         }
         let inv = 1.0 / scale;
         edges[e] = Affine {
@@ -123,13 +114,10 @@ pub(crate) fn tent(setup: &CellSetup, tet: &SmallTet<'_>, view: &View) -> TentSe
             dj: ex * inv,
         };
     }
-    let Some((len, f_in, f_out)) = ray_through(tet, view, peak) else {
-        return TentSetup::Exact;
-    };
-    TentSetup::Tent(Tent {
+    Some(Tent {
         edges,
         n_edges,
-        peak_ray: (len, f_in, f_out),
+        peak_ray: ray_through(tet, view, peak)?,
     })
 }
 

@@ -18,7 +18,7 @@ use thiserror::Error;
 use crate::camera::Camera;
 use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
-use crate::fast::{scan_tent_depths, tent, Tent, TentSetup};
+use crate::fast::{scan_tent_depths, tent, Tent};
 use crate::integrate::{expm1_nonpositive, integrate_band, integrate_segment_with, BandKernel};
 use crate::output::{Image, TileRow};
 use crate::raster::{
@@ -450,7 +450,7 @@ fn render_tile<M: ConvexCells + ?Sized>(
             .band_index(lo)
             .is_some_and(|b| hi < tf.bands()[b].range[1]);
         if let (true, true, Some(tet)) = (options.fast, homogeneous, setup.small_tet()) {
-            if let TentSetup::Tent(t) = tent(setup, &tet, view) {
+            if let Some(t) = tent(setup, &tet, view) {
                 match kernel {
                     Some((band, kern)) if accumulate => {
                         // Grey band, constant colour: the optical depth is interpolated and

@@ -652,12 +652,7 @@ pub(crate) fn scan_cell(
     let tile = scan.rect;
     let tw = scan.tw;
     let mut count = 0usize;
-    let small = match setup.field {
-        FieldSetup::Linear { fe, g } if edge.is_empty() && front.len() <= 3 && back.len() <= 3 => {
-            Some((fe, g))
-        }
-        _ => None,
-    };
+    let small = setup.small_tet().map(|t| (t.fe, t.g));
     for j in rect.y0..rect.y1 {
         let jf = f64::from(j);
         let Some((x0, x1)) = setup.row_span(rect, j) else {
