@@ -50,8 +50,8 @@
 //! |---|---|---|
 //! | instructions per frame, exact | 881M | 322M |
 //! | instructions per frame, `fast` | — | 295M |
-//! | instructions per frame, mixture option (general path → direct fused kernel) | — | 627M |
-//! | min frame time of 20 runs, mixture option | 89 ms (loaded) / 52 ms (criterion mean) | 41 ms |
+//! | instructions per frame, mixture option (direct fused kernel) | not measured | 627M |
+//! | mixture option: criterion mean before (general path) / min of 20 runs now | 52 ms | 41 ms |
 //! | min frame time of 20–30 runs, exact (`frame_timing paper`) | 43–59 ms | 16–22 ms |
 //! | `tetcloud render … --timings` `render:` line (order included, one cold frame), exact | 61–73 ms | 26–30 ms |
 //! | the same, `--fast` | — | 24–28 ms |
