@@ -3,13 +3,18 @@
 //!
 //! `cargo run --release -p tetcloud-render --example frame_timing -- [paper|big|small] [runs]`
 //! prints the minimum frame time over `runs` (default 20) and the frame's counters.
+//! `CONTOUR=1` adds the bench's translucent lit contour surface at `f = 0.5` (vertex gradients
+//! by least squares); `OUT=file.png` writes the last frame.
 
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::time::Instant;
 
 use tetcloud_order::{PowerSort, SortDirection, View};
-use tetcloud_render::{render, ColorMode, RenderOptions};
+use tetcloud_render::{
+    render_appearance, Appearance, Background, ColorMode, Contour, Light, RenderOptions, Surfaces,
+    Transparency,
+};
 
 #[path = "../benches/common/scenes.rs"]
 mod scenes;
@@ -53,8 +58,39 @@ fn main() {
         opts.tile_size = ts;
     }
     // FAST=1: the approximate mode, and its error against the exact mode.
-    let exact = (std::env::var("FAST").is_ok() && runs > 0)
-        .then(|| render(&mesh, &values, &order, &cam, &tf, &opts).unwrap());
+    let contour = std::env::var("CONTOUR").is_ok();
+    let surfaces = if contour {
+        let mut c = Contour::new(0.5, [0.9, 0.9, 1.0], Transparency::Opacity(0.5));
+        (c.ka, c.kd, c.ks, c.shininess) = (0.1, 0.7, 0.4, 40.0);
+        let light = Light {
+            direction: tetcloud_geom::DVec3::new(-1.0, -1.0, -2.0),
+            color: [1.0; 3],
+        };
+        Surfaces::new(vec![c], vec![light], vec![], [0.0, 1.0]).unwrap()
+    } else {
+        Surfaces::none()
+    };
+    let gradients = contour.then(|| {
+        tetcloud_gradient::vertex_gradients(
+            &mesh,
+            &values,
+            match std::env::var("GRAD").as_deref() {
+                Ok("average") => tetcloud_gradient::Estimator::Average,
+                Ok("volume") => tetcloud_gradient::Estimator::VolumeWeighted,
+                _ => tetcloud_gradient::Estimator::LeastSquares,
+            },
+        )
+        .unwrap()
+    });
+    let look = Appearance {
+        transfer: &tf,
+        surfaces: &surfaces,
+        gradients: gradients.as_deref(),
+    };
+    let render = |opts: &RenderOptions| {
+        render_appearance(&mesh, &values, &order, &cam, &look, opts, None).unwrap()
+    };
+    let exact = (std::env::var("FAST").is_ok() && runs > 0).then(|| render(&opts));
     opts.fast = exact.is_some();
     if runs == 0 {
         return; // setup only: the baseline for instruction counts of one frame
@@ -63,7 +99,7 @@ fn main() {
     let mut last = None;
     for _ in 0..runs {
         let t = Instant::now();
-        let out = render(&mesh, &values, &order, &cam, &tf, &opts).unwrap();
+        let out = render(&opts);
         let s = t.elapsed().as_secs_f64();
         if std::env::var("EACH").is_ok() {
             eprintln!(
@@ -102,6 +138,14 @@ fn main() {
         st.fragments as f64 / best / 1e6
     );
     println!("image sums {sum:?}");
+    if let Ok(path) = std::env::var("OUT") {
+        let png = out
+            .image
+            .to_png_bytes(&Background::Color([0.0; 3]))
+            .unwrap();
+        std::fs::write(&path, png).unwrap();
+        println!("wrote {path}");
+    }
     if let Some(exact) = exact {
         let (mut max, mut sq, mut n) = (0.0f64, 0.0f64, 0usize);
         for j in 0..size {

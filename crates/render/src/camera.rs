@@ -157,6 +157,22 @@ impl Camera {
         })
     }
 
+    /// The same camera (frame and projection kept bit for bit) with another image size, e.g.
+    /// `N` times larger for `N×N` samples per pixel.
+    ///
+    /// # Errors
+    /// [`CameraError::BadSize`] for a zero or too large size.
+    pub fn with_size(&self, width: u32, height: u32) -> Result<Self, CameraError> {
+        if width == 0 || height == 0 || width > 65536 || height > 65536 {
+            return Err(CameraError::BadSize { width, height });
+        }
+        Ok(Self {
+            width,
+            height,
+            ..*self
+        })
+    }
+
     /// The eye position.
     #[must_use]
     pub fn eye(&self) -> DVec3 {

@@ -75,10 +75,16 @@ pub trait ConvexCells: Sync {
     fn cell_faces(&self, cell: usize) -> &'static [&'static [usize]];
     /// The field inside `cell`, given per-vertex values.
     fn cell_field(&self, cell: usize, values: &[f64]) -> CellField;
+    /// `cell` as five tetrahedra (central one first, each positively oriented) when it holds
+    /// a contour surface (paper §5): for boxes the odd/even rule, which splits every shared
+    /// face along the same diagonal in both boxes. `None` for cells that are not split.
+    fn split_tets(&self, _cell: usize) -> Option<[[u32; 4]; 5]> {
+        None
+    }
 }
 
 /// Tetrahedron faces as slices (geom's `FACE_VERTICES`, outward for positive tets).
-const TET_FACES: &[&[usize]] = &[
+pub(crate) const TET_FACES: &[&[usize]] = &[
     &FACE_VERTICES[0],
     &FACE_VERTICES[1],
     &FACE_VERTICES[2],
@@ -215,6 +221,21 @@ impl ConvexCells for BoxLattice {
     }
     fn cell_faces(&self, _cell: usize) -> &'static [&'static [usize]] {
         HEX_FACES
+    }
+    fn split_tets(&self, cell: usize) -> Option<[[u32; 4]; 5]> {
+        let corners = *self.cells.get(cell)?;
+        // Corner 0 is vertex (i, j, k); its parity decides the split.
+        let v = corners[0] as usize;
+        let (i, j, k) = (
+            v / (self.dims[1] * self.dims[2]),
+            (v / self.dims[2]) % self.dims[1],
+            v % self.dims[2],
+        );
+        Some(crate::layers::five_tets(
+            &self.points,
+            corners,
+            (i + j + k) % 2 == 0,
+        ))
     }
     fn cell_field(&self, cell: usize, values: &[f64]) -> CellField {
         let c = self.cells[cell];

@@ -20,6 +20,7 @@ use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
 use crate::fast::{scan_tent_depths, tent, Tent};
 use crate::integrate::{expm1_nonpositive, integrate_band, integrate_segment_with, BandKernel};
+use crate::layers::{clip_fate, draw_cell, ClipFate, LayerContext, LayerScratch};
 use crate::output::{Image, TileRow};
 use crate::raster::{
     scan_cell, screen_bounds, CellSetup, Fragments, PixelRect, SetupError, TileScan, View,
@@ -27,6 +28,7 @@ use crate::raster::{
 };
 use crate::runs::{scan_tet_direct, scan_tet_runs};
 use crate::slicing::for_each_piece;
+use crate::surfaces::{Shader, Surfaces};
 use crate::transfer::{ColorMode, TransferFunction};
 
 /// Options of a frame.
@@ -42,6 +44,10 @@ pub struct RenderOptions {
     /// The approximate mode ([`crate::fast`]): tetrahedra are integrated exactly only
     /// through their thickest point and interpolated across their projection.
     pub fast: bool,
+    /// Rays per pixel along each axis: `N` takes the `N×N` stratified sub-pixel centres and
+    /// averages their linear premultiplied colour and transmittance (smooth edges). `1`: one
+    /// ray through the pixel centre.
+    pub samples: u32,
 }
 
 impl Default for RenderOptions {
@@ -53,6 +59,7 @@ impl Default for RenderOptions {
             // 64² tile's buffers stay in L2) and no slower at 1024² with 1M tets.
             tile_size: 64,
             fast: false,
+            samples: 1,
         }
     }
 }
@@ -66,6 +73,10 @@ pub struct RenderStats {
     pub culled_transparent: usize,
     /// Cells dropped as outside the view.
     pub culled_outside: usize,
+    /// Cells dropped as wholly on the discarded side of a clip plane.
+    pub culled_clipped: usize,
+    /// Cells drawn with surface layers (holding a contour, or cut by a clip plane).
+    pub layered_cells: usize,
     /// Cell–tile pairs rasterized.
     pub cell_tiles: usize,
     /// Pixel–cell pairs integrated.
@@ -124,6 +135,40 @@ pub enum RenderError {
     /// A tile size of zero.
     #[error("tile size must be positive")]
     ZeroTile,
+    /// The gradient array does not match the points.
+    #[error("{gradients} vertex gradients given for {points} points")]
+    GradientCount {
+        /// Gradients given.
+        gradients: usize,
+        /// Points in the mesh.
+        points: usize,
+    },
+    /// Zero samples per pixel, or more than 16.
+    #[error("samples per pixel must be 1 to 16 along each axis, found {0}")]
+    Samples(u32),
+    /// The supersampled image would not fit in 32-bit pixel coordinates.
+    #[error("{width}x{height} pixels with {samples}x{samples} samples is too large")]
+    TooLarge {
+        /// Width.
+        width: u32,
+        /// Height.
+        height: u32,
+        /// Samples per axis.
+        samples: u32,
+    },
+}
+
+/// What a frame draws on a mesh: the cloud's transfer function, the contour surfaces, lights
+/// and clip planes, and the per-vertex gradients that give the surfaces their normals.
+#[derive(Clone, Copy, Debug)]
+pub struct Appearance<'a> {
+    /// The cloud.
+    pub transfer: &'a TransferFunction,
+    /// Contours, lights and clip planes.
+    pub surfaces: &'a Surfaces,
+    /// Per-vertex gradients (e.g. `tetcloud-gradient`'s `vertex_gradients`); `None` shades
+    /// each tetrahedron with its own gradient (flat facets).
+    pub gradients: Option<&'a [DVec3]>,
 }
 
 /// Receives progress from the tile loop (called from worker threads).
@@ -180,9 +225,94 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
     options: &RenderOptions,
     progress: Option<&dyn Progress>,
 ) -> Result<Rendered, RenderError> {
+    let surfaces = Surfaces::none();
+    let look = Appearance {
+        transfer: tf,
+        surfaces: &surfaces,
+        gradients: None,
+    };
+    render_appearance(mesh, values, order, camera, &look, options, progress)
+}
+
+/// Renders the cloud and the surfaces of `look` on `mesh` (see [`render`]), with
+/// `options.samples²` rays per pixel.
+///
+/// ```
+/// use tetcloud_geom::{DVec3, TetMesh, NO_NEIGHBOR};
+/// use tetcloud_render::*;
+/// let mesh = TetMesh {
+///     points: vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
+///     tets: vec![[0, 1, 2, 3]],
+///     neighbors: vec![[NO_NEIGHBOR; 4]],
+/// };
+/// let values: Vec<f64> = mesh.points.iter().map(|p| p.x + p.y + p.z).collect();
+/// let cam = Camera::new(DVec3::new(2.0, 2.0, 2.0), DVec3::splat(0.25), DVec3::Z,
+///     Projection::Perspective { fov_y_degrees: 40.0 }, 32, 32).unwrap();
+/// let tf = TransferFunction::new(vec![], 1.0, ColorMode::Constant).unwrap();
+/// // An opaque contour at f = 0.3 inside the tetrahedron: every pixel that sees it is opaque.
+/// let surfaces = Surfaces::new(vec![Contour::new(0.3, [1.0, 0.8, 0.6],
+///     Transparency::Opacity(1.0))], vec![], vec![], [0.0, 1.0]).unwrap();
+/// let look = Appearance { transfer: &tf, surfaces: &surfaces, gradients: None };
+/// let out = render_appearance(&mesh, &values, &[0], &cam, &look,
+///     &RenderOptions::default(), None).unwrap();
+/// assert!(out.stats.layered_cells == 1 && (0..32).any(|i| out.image.alpha(i, 20) == 1.0));
+/// ```
+pub fn render_appearance<M: ConvexCells + ?Sized>(
+    mesh: &M,
+    values: &[f64],
+    order: &[u32],
+    camera: &Camera,
+    look: &Appearance<'_>,
+    options: &RenderOptions,
+    progress: Option<&dyn Progress>,
+) -> Result<Rendered, RenderError> {
+    let n = options.samples;
+    if n == 0 || n > 16 {
+        return Err(RenderError::Samples(n));
+    }
+    if n == 1 {
+        return render_frame(mesh, values, order, camera, look, options, progress);
+    }
+    let too_large = RenderError::TooLarge {
+        width: camera.width(),
+        height: camera.height(),
+        samples: n,
+    };
+    let (w, h) = (
+        camera.width().checked_mul(n).ok_or(too_large.clone())?,
+        camera.height().checked_mul(n).ok_or(too_large.clone())?,
+    );
+    let fine = camera.with_size(w, h).map_err(|_| too_large)?;
+    let out = render_frame(mesh, values, order, &fine, look, options, progress)?;
+    Ok(Rendered {
+        image: out.image.downsample(n),
+        stats: out.stats,
+    })
+}
+
+/// One frame at the camera's resolution.
+fn render_frame<M: ConvexCells + ?Sized>(
+    mesh: &M,
+    values: &[f64],
+    order: &[u32],
+    camera: &Camera,
+    look: &Appearance<'_>,
+    options: &RenderOptions,
+    progress: Option<&dyn Progress>,
+) -> Result<Rendered, RenderError> {
+    let tf = look.transfer;
+    let surfaces = look.surfaces;
     let start = Instant::now();
     let points = mesh.points();
     validate(mesh, values, order, options)?;
+    if let Some(g) = look.gradients {
+        if g.len() != points.len() {
+            return Err(RenderError::GradientCount {
+                gradients: g.len(),
+                points: points.len(),
+            });
+        }
+    }
     let (width, height) = (camera.width(), camera.height());
     let view = View::new(camera);
     let cam: Vec<DVec3> = points
@@ -195,7 +325,8 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
     enum Fate {
         Transparent,
         Outside,
-        Drawn(u32, PixelRect),
+        Clipped,
+        Drawn(u32, PixelRect, bool),
     }
     let fates: Vec<Fate> = order
         .par_iter()
@@ -206,9 +337,21 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
                 lo = lo.min(values[v as usize]);
                 hi = hi.max(values[v as usize]);
             }
-            if tf.is_transparent_on(lo, hi) {
+            let clip = if surfaces.clips().is_empty() {
+                ClipFate::Whole
+            } else {
+                clip_fate(surfaces, verts.iter().map(|&v| points[v as usize]))
+            };
+            let capped = matches!(clip, ClipFate::Cut(k)
+                if surfaces.clips().iter().enumerate().any(|(i, c)| c.cap && k & (1 << i) != 0));
+            let contour = surfaces.has_level_in(lo, hi);
+            if clip == ClipFate::Discarded {
+                return Fate::Clipped;
+            }
+            if tf.is_transparent_on(lo, hi) && !contour && !capped {
                 return Fate::Transparent;
             }
+            let layered = contour || clip != ClipFate::Whole;
             // A small stack array for tetrahedra and boxes (zeroing a large one per cell
             // cost more than the bounds themselves at 1M cells).
             let mut cc = [DVec3::ZERO; 8];
@@ -223,7 +366,7 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
                 &heap
             };
             match screen_bounds(camera, cc) {
-                Some(r) => Fate::Drawn(c, r),
+                Some(r) => Fate::Drawn(c, r, layered),
                 None => Fate::Outside,
             }
         })
@@ -236,15 +379,21 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
     // Bin into tiles, keeping the order.
     let ts = options.tile_size;
     let (tx, ty) = (width.div_ceil(ts), height.div_ceil(ts));
-    let mut bins: Vec<Vec<(u32, PixelRect)>> = vec![Vec::new(); (tx * ty) as usize];
+    let mut bins: Vec<Vec<BinnedCell>> = vec![Vec::new(); (tx * ty) as usize];
     for f in &fates {
         match *f {
             Fate::Transparent => stats.culled_transparent += 1,
             Fate::Outside => stats.culled_outside += 1,
-            Fate::Drawn(c, r) => {
+            Fate::Clipped => stats.culled_clipped += 1,
+            Fate::Drawn(c, r, layered) => {
+                stats.layered_cells += usize::from(layered);
                 for by in r.y0 / ts..=(r.y1 - 1) / ts {
                     for bx in r.x0 / ts..=(r.x1 - 1) / ts {
-                        bins[(by * tx + bx) as usize].push((c, r));
+                        bins[(by * tx + bx) as usize].push(BinnedCell {
+                            cell: c,
+                            rect: r,
+                            layered,
+                        });
                     }
                 }
             }
@@ -260,6 +409,20 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
         .iter()
         .map(|b| BandKernel::new(b, tf.density_scale()))
         .collect();
+    let shader = Shader::new(surfaces, camera.forward());
+    let layers = LayerContext {
+        tf,
+        kernels: &kernels,
+        surfaces,
+        shader: &shader,
+        gradients: look.gradients,
+        view: &view,
+        mode: options.compositing,
+        thr: match options.compositing {
+            Compositing::FrontToBack => options.termination,
+            Compositing::BackToFront => 0.0,
+        },
+    };
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = bins.len();
     let mut image = Image::zeroed(width, height);
@@ -280,7 +443,8 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
                     y1: ((t / tx + 1) * ts).min(height),
                 };
                 let frags = render_tile(
-                    mesh, values, cells, &view, tf, &kernels, options, rect, scratch, &mut rows,
+                    mesh, values, cells, &view, tf, &kernels, &layers, options, rect, scratch,
+                    &mut rows,
                 );
                 if let Some(p) = progress {
                     let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
@@ -354,10 +518,11 @@ fn validate<M: ConvexCells + ?Sized>(
 fn render_tile<M: ConvexCells + ?Sized>(
     mesh: &M,
     values: &[f64],
-    cells: &[(u32, PixelRect)],
+    cells: &[BinnedCell],
     view: &View,
     tf: &TransferFunction,
     kernels: &[Option<BandKernel>],
+    layers: &LayerContext<'_>,
     options: &RenderOptions,
     tile: PixelRect,
     scratch: &mut TileScratch,
@@ -369,6 +534,7 @@ fn render_tile<M: ConvexCells + ?Sized>(
         frags,
         depths: scratch,
         setup,
+        layer_scratch,
     } = scratch;
     scan.reset(view, tile);
     let npix = scan.num_pixels();
@@ -412,10 +578,25 @@ fn render_tile<M: ConvexCells + ?Sized>(
         })
         .collect();
     let mut total = 0u64;
-    let mut one = |buf: &mut TileBuffer, &(c, r): &(u32, PixelRect)| {
+    let mut one = |buf: &mut TileBuffer, binned: &BinnedCell| {
+        let (c, r) = (binned.cell, binned.rect);
         let Some(rect) = r.intersect(&tile) else {
             return;
         };
+        if binned.layered {
+            total += draw_cell(
+                layers,
+                mesh,
+                values,
+                c as usize,
+                rect,
+                setup,
+                scan,
+                buf,
+                layer_scratch,
+            );
+            return;
+        }
         if let Err(SetupError::TooManyFaces(_)) = setup.prepare(mesh, values, c as usize, view) {
             return; // rejected by validate()
         }
@@ -612,6 +793,14 @@ fn render_tile<M: ConvexCells + ?Sized>(
 pub(crate) static FUSED_OFF: std::sync::atomic::AtomicBool =
     std::sync::atomic::AtomicBool::new(false);
 
+/// A cell filed into a tile: its id, screen bounds, and whether it has surface layers.
+#[derive(Clone, Copy, Debug)]
+struct BinnedCell {
+    cell: u32,
+    rect: PixelRect,
+    layered: bool,
+}
+
 /// A worker's buffers, reused across its tiles.
 struct TileScratch {
     scan: TileScan,
@@ -619,6 +808,7 @@ struct TileScratch {
     frags: Fragments,
     depths: Vec<f64>,
     setup: CellSetup,
+    layer_scratch: LayerScratch,
 }
 
 impl TileScratch {
@@ -637,6 +827,7 @@ impl TileScratch {
             frags: Fragments::new(npix),
             depths: vec![0.0; npix],
             setup: CellSetup::default(),
+            layer_scratch: LayerScratch::default(),
         }
     }
 }

@@ -28,7 +28,6 @@
 //!   Cells across a band break, cells with a vertex behind the eye, hexahedra and degenerate
 //!   projections are rendered exactly.
 //!
-//! Contour surfaces (§5–§6) are not rendered yet.
 //!
 //! # Performance
 //!
@@ -86,20 +85,24 @@ pub mod composite;
 pub mod fast;
 pub mod frame;
 pub mod integrate;
+mod layers;
 pub mod output;
 pub mod raster;
 pub mod runs;
 #[cfg(test)]
 mod runs_tests;
 pub mod slicing;
+pub mod surfaces;
 pub mod transfer;
 
 pub use camera::{Camera, CameraError, Projection, Ray};
 pub use cells::{BoxLattice, CellField, ConvexCells};
 pub use composite::Compositing;
 pub use frame::{
-    render, render_with_progress, Progress, RenderError, RenderOptions, RenderStats, Rendered,
+    render, render_appearance, render_with_progress, Appearance, Progress, RenderError,
+    RenderOptions, RenderStats, Rendered,
 };
 pub use integrate::{integrate_band, integrate_segment, Segment};
 pub use output::{Background, Image, OutputError};
+pub use surfaces::{ClipPlane, Contour, Light, SurfaceError, Surfaces, Transparency};
 pub use transfer::{Band, ColorMode, TransferError, TransferFunction};

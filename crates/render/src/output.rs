@@ -103,6 +103,37 @@ impl Image {
         Self::filled(width, height, 0.0)
     }
 
+    /// The image `n` times smaller along each axis, each pixel the mean of its `n×n` block's
+    /// linear premultiplied colour and transmittance (the samples of `RenderOptions::samples`).
+    /// Partial blocks at the right and bottom edges are averaged over the pixels they have.
+    #[must_use]
+    pub fn downsample(&self, n: u32) -> Image {
+        if n <= 1 {
+            return self.clone();
+        }
+        let (w, h) = (self.width.div_ceil(n), self.height.div_ceil(n));
+        let mut out = Image::filled(w, h, 0.0);
+        for j in 0..h {
+            for i in 0..w {
+                let (mut c, mut t, mut count) = ([0.0f64; 3], [0.0f64; 3], 0.0f64);
+                for y in j * n..((j + 1) * n).min(self.height) {
+                    for x in i * n..((i + 1) * n).min(self.width) {
+                        let k = self.idx(x, y);
+                        for ch in 0..3 {
+                            c[ch] += self.color[k][ch];
+                            t[ch] += self.trans[k][ch];
+                        }
+                        count += 1.0;
+                    }
+                }
+                let k = out.idx(i, j);
+                out.color[k] = c.map(|x| x / count);
+                out.trans[k] = t.map(|x| x / count);
+            }
+        }
+        out
+    }
+
     /// Width in pixels.
     #[must_use]
     pub fn width(&self) -> u32 {

@@ -254,18 +254,56 @@ enum FieldSetup {
     General(CellField),
 }
 
+/// A linear field `f(x) = value + gradient·(x − origin)` along the pixels' rays, as
+/// `(fe, g)`: perspective `f = fe + τ·g(i, j)` (`fe` constant: `f` at the eye), orthographic
+/// `f = fe(i, j) + t·g` (`g` constant: the rate along `forward`).
+#[inline]
+pub(crate) fn linear_field_affine(
+    view: &View,
+    origin: DVec3,
+    value: f64,
+    gradient: DVec3,
+) -> (Affine, Affine) {
+    let at_eye = value + gradient.dot(view.eye - origin);
+    if view.perspective {
+        (
+            Affine {
+                c: at_eye,
+                di: 0.0,
+                dj: 0.0,
+            },
+            view.dir_affine(gradient, 1.0),
+        )
+    } else {
+        let mut fe = view.dir_affine(gradient, 0.0);
+        fe.c += at_eye;
+        (
+            fe,
+            Affine {
+                c: gradient.dot(view.forward),
+                di: 0.0,
+                dj: 0.0,
+            },
+        )
+    }
+}
+
 /// A cell prepared for one view: its face planes as affine functions of the pixel.
 #[derive(Clone, Debug)]
 pub(crate) struct CellSetup {
     /// Entry planes (`w` in perspective, `t` in orthographic).
-    front: [Affine; MAX_FACES],
+    front: [Affine; MAX_PLANES],
     n_front: usize,
     /// Exit planes.
-    back: [Affine; MAX_FACES],
+    back: [Affine; MAX_PLANES],
     n_back: usize,
     /// Edge-on faces: the pixel must have value `< 0` (ties broken by a symbolic nudge).
-    edge: [Affine; MAX_FACES],
+    edge: [Affine; MAX_PLANES],
     n_edge: usize,
+    /// Which face (index into the cell's faces) or clip plane ([`CLIP_ID`] + k) each entry
+    /// and exit plane is.
+    front_id: [u8; MAX_PLANES],
+    back_id: [u8; MAX_PLANES],
     field: FieldSetup,
     /// Projected vertices `(px, py)` for per-row spans; `n_proj = 0` when some vertex is not
     /// in front of the eye (then the whole rectangle is scanned).
@@ -275,6 +313,12 @@ pub(crate) struct CellSetup {
     pairs: [[f64; 4]; MAX_PAIRS],
     n_pairs: usize,
 }
+
+/// The most planes of a cell: its faces and the clip planes that cut it.
+pub(crate) const MAX_PLANES: usize = MAX_FACES + crate::surfaces::MAX_CLIPS;
+
+/// Plane ids from this one on are clip planes (`CLIP_ID + k` for clip plane `k`).
+pub(crate) const CLIP_ID: u8 = 128;
 
 /// Vertex pairs of a cell with [`MAX_VERTS`] vertices.
 const MAX_PAIRS: usize = MAX_VERTS * (MAX_VERTS - 1) / 2;
@@ -291,12 +335,14 @@ pub(crate) enum SetupError {
 impl Default for CellSetup {
     fn default() -> Self {
         CellSetup {
-            front: [Affine::default(); MAX_FACES],
+            front: [Affine::default(); MAX_PLANES],
             n_front: 0,
-            back: [Affine::default(); MAX_FACES],
+            back: [Affine::default(); MAX_PLANES],
             n_back: 0,
-            edge: [Affine::default(); MAX_FACES],
+            edge: [Affine::default(); MAX_PLANES],
             n_edge: 0,
+            front_id: [0; MAX_PLANES],
+            back_id: [0; MAX_PLANES],
             field: FieldSetup::Linear {
                 fe: Affine::default(),
                 g: Affine::default(),
@@ -323,15 +369,33 @@ impl CellSetup {
         if faces.len() > MAX_FACES {
             return Err(SetupError::TooManyFaces(faces.len()));
         }
-        let verts = mesh.cell_vertices(cell);
-        let points = mesh.points();
+        self.prepare_cell(
+            mesh.points(),
+            mesh.cell_vertices(cell),
+            faces,
+            mesh.cell_field(cell, values),
+            view,
+        );
+        Ok(())
+    }
+
+    /// [`CellSetup::prepare`] for a cell given by its vertex ids, faces (at most
+    /// [`MAX_FACES`], local slots, outward) and field: e.g. one tetrahedron of a split box.
+    pub fn prepare_cell(
+        &mut self,
+        points: &[DVec3],
+        verts: &[u32],
+        faces: &[&[usize]],
+        field: CellField,
+        view: &View,
+    ) {
         let s = self;
         s.n_front = 0;
         s.n_back = 0;
         s.n_edge = 0;
         s.n_proj = 0;
         s.n_pairs = 0;
-        s.field = FieldSetup::General(mesh.cell_field(cell, values));
+        s.field = FieldSetup::General(field);
         if verts.len() <= MAX_VERTS {
             let mut ok = true;
             for (k, &v) in verts.iter().enumerate() {
@@ -354,50 +418,13 @@ impl CellSetup {
             }
         }
         let mut ids = [0u32; 16];
-        for face in faces {
+        for (f, face) in faces.iter().enumerate().take(MAX_FACES) {
             let k = face.len().min(16);
             for (slot, id) in face.iter().zip(ids.iter_mut()) {
                 *id = verts[*slot];
             }
             let plane = face_plane(points, &ids[..k]);
-            let n = plane.normal;
-            if view.perspective {
-                let sign = n.dot(view.eye) - plane.offset;
-                let d = view.dir_affine(n, 1.0);
-                if sign == 0.0 {
-                    s.edge[s.n_edge] = d;
-                    s.n_edge += 1;
-                } else {
-                    let w = d.scaled(-1.0 / sign);
-                    // Exact negation symmetry: compute −D/s as (D·(−1/s)) would not be
-                    // symmetric under (D, s) → (−D, −s) unless done identically; it is,
-                    // because both factors flip sign exactly.
-                    if sign > 0.0 {
-                        s.front[s.n_front] = w;
-                        s.n_front += 1;
-                    } else {
-                        s.back[s.n_back] = w;
-                        s.n_back += 1;
-                    }
-                }
-            } else {
-                let delta = n.dot(view.forward);
-                let mut sd = view.dir_affine(n, 0.0);
-                sd.c += n.dot(view.eye) - plane.offset;
-                if delta == 0.0 {
-                    s.edge[s.n_edge] = sd;
-                    s.n_edge += 1;
-                } else {
-                    let t = sd.scaled(-1.0 / delta);
-                    if delta < 0.0 {
-                        s.front[s.n_front] = t;
-                        s.n_front += 1;
-                    } else {
-                        s.back[s.n_back] = t;
-                        s.n_back += 1;
-                    }
-                }
-            }
+            s.push_plane(plane.normal, plane.offset, view, f as u8);
         }
         if let FieldSetup::General(CellField::Linear {
             origin,
@@ -405,30 +432,63 @@ impl CellSetup {
             gradient,
         }) = s.field
         {
-            let at_eye = value + gradient.dot(view.eye - origin);
-            s.field = if view.perspective {
-                FieldSetup::Linear {
-                    fe: Affine {
-                        c: at_eye,
-                        di: 0.0,
-                        dj: 0.0,
-                    },
-                    g: view.dir_affine(gradient, 1.0),
-                }
-            } else {
-                let mut fe = view.dir_affine(gradient, 0.0);
-                fe.c += at_eye;
-                FieldSetup::Linear {
-                    fe,
-                    g: Affine {
-                        c: gradient.dot(view.forward),
-                        di: 0.0,
-                        dj: 0.0,
-                    },
-                }
-            };
+            let (fe, g) = linear_field_affine(view, origin, value, gradient);
+            s.field = FieldSetup::Linear { fe, g };
         }
-        Ok(())
+    }
+
+    /// Adds a face plane `normal·x ≤ offset` (outward `normal`) with id `id` as an entry,
+    /// exit or edge-on plane for `view`.
+    #[inline]
+    fn push_plane(&mut self, n: DVec3, offset: f64, view: &View, id: u8) {
+        let s = self;
+        if view.perspective {
+            let sign = n.dot(view.eye) - offset;
+            let d = view.dir_affine(n, 1.0);
+            if sign == 0.0 {
+                s.edge[s.n_edge] = d;
+                s.n_edge += 1;
+            } else {
+                // −D/s as D·(−1/s): symmetric under (D, s) → (−D, −s), since both factors
+                // flip sign exactly, so a shared face gives bitwise-equal w on both sides.
+                let w = d.scaled(-1.0 / sign);
+                if sign > 0.0 {
+                    s.front[s.n_front] = w;
+                    s.front_id[s.n_front] = id;
+                    s.n_front += 1;
+                } else {
+                    s.back[s.n_back] = w;
+                    s.back_id[s.n_back] = id;
+                    s.n_back += 1;
+                }
+            }
+        } else {
+            let delta = n.dot(view.forward);
+            let mut sd = view.dir_affine(n, 0.0);
+            sd.c += n.dot(view.eye) - offset;
+            if delta == 0.0 {
+                s.edge[s.n_edge] = sd;
+                s.n_edge += 1;
+            } else {
+                let t = sd.scaled(-1.0 / delta);
+                if delta < 0.0 {
+                    s.front[s.n_front] = t;
+                    s.front_id[s.n_front] = id;
+                    s.n_front += 1;
+                } else {
+                    s.back[s.n_back] = t;
+                    s.back_id[s.n_back] = id;
+                    s.n_back += 1;
+                }
+            }
+        }
+    }
+
+    /// Cuts the prepared cell by clip plane `k`: keeps `(x − point)·normal ≥ 0`, i.e. adds
+    /// the face plane `−normal·x ≤ −normal·point`.
+    pub fn add_clip(&mut self, clip: &crate::surfaces::ClipPlane, k: usize, view: &View) {
+        let n = -clip.normal;
+        self.push_plane(n, n.dot(clip.point), view, CLIP_ID + k as u8);
     }
 }
 
@@ -473,6 +533,37 @@ impl CellSetup {
         (&self.proj[..self.n_proj], &self.pairs[..self.n_pairs])
     }
 
+    /// The entry, exit and edge-on planes with the ids of the entry and exit planes.
+    #[inline]
+    pub fn planes(&self) -> Planes<'_> {
+        Planes {
+            front: &self.front[..self.n_front],
+            front_id: &self.front_id[..self.n_front],
+            back: &self.back[..self.n_back],
+            back_id: &self.back_id[..self.n_back],
+            edge: &self.edge[..self.n_edge],
+        }
+    }
+
+    /// The field along the rays: `Some((fe, g))` when linear (see [`linear_field_affine`]),
+    /// else `None` (evaluate [`CellSetup::general_field`] at world points).
+    #[inline]
+    pub fn linear_field(&self) -> Option<(Affine, Affine)> {
+        match self.field {
+            FieldSetup::Linear { fe, g } => Some((fe, g)),
+            FieldSetup::General(_) => None,
+        }
+    }
+
+    /// The field of a cell whose field is not linear.
+    #[inline]
+    pub fn general_field(&self) -> Option<&CellField> {
+        match &self.field {
+            FieldSetup::General(f) => Some(f),
+            FieldSetup::Linear { .. } => None,
+        }
+    }
+
     /// The planes and field of a tetrahedron seen from outside with a linear field: at most
     /// three entry and three exit planes, no edge-on face (the case of [`row_small`] and of
     /// the fused kernel in [`crate::runs`]).
@@ -492,6 +583,16 @@ impl CellSetup {
             _ => None,
         }
     }
+}
+
+/// See [`CellSetup::planes`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Planes<'a> {
+    pub front: &'a [Affine],
+    pub front_id: &'a [u8],
+    pub back: &'a [Affine],
+    pub back_id: &'a [u8],
+    pub edge: &'a [Affine],
 }
 
 /// See [`CellSetup::small_tet`].

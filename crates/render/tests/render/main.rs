@@ -6,6 +6,7 @@
 mod support;
 
 mod compositing;
+mod contours;
 mod fast;
 mod images;
 mod reference;

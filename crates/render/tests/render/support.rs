@@ -417,3 +417,171 @@ pub fn march(
 pub fn rng(seed: u64) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(seed)
 }
+
+/// What [`march_surfaces`] needs to know about the surfaces: the renderer's plain data types
+/// (contours, lights, clip planes), read here by code of its own.
+pub struct RefSurfaces<'a> {
+    pub contours: &'a [tetcloud_render::Contour],
+    pub lights: &'a [tetcloud_render::Light],
+    pub clips: &'a [tetcloud_render::ClipPlane],
+    /// The field's gradient at a point (the test's analytic one).
+    pub gradient: &'a dyn Fn(DVec3) -> DVec3,
+    /// The camera's forward vector (for the default head light).
+    pub forward: DVec3,
+}
+
+/// The DESIGN.md surface layer at a point with gradient `g`, towards-eye unit vector `v` and
+/// transmittance `t`, written out independently of the renderer.
+fn ref_layer(
+    s: &RefSurfaces<'_>,
+    c: &tetcloud_render::Contour,
+    g: DVec3,
+    v: DVec3,
+    t: f64,
+) -> [f64; 3] {
+    let mut n = g.normalize();
+    if n.dot(v) < 0.0 {
+        n = -n;
+    }
+    let lights: Vec<(DVec3, [f64; 3])> = if s.lights.is_empty() {
+        vec![(-s.forward, [1.0; 3])]
+    } else {
+        s.lights
+            .iter()
+            .map(|l| (-l.direction.normalize(), l.color))
+            .collect()
+    };
+    let mut out = [0.0; 3];
+    for k in 0..3 {
+        let mut diffuse = 0.0;
+        let mut spec = 0.0;
+        for (l, col) in &lights {
+            let h = (*l + v).normalize();
+            diffuse += c.kd * n.dot(*l).max(0.0) * c.color[k] * col[k];
+            spec += c.ks * n.dot(h).max(0.0).powf(c.shininess) * col[k];
+        }
+        out[k] = (1.0 - t) * (c.ka * c.color[k] + diffuse) + spec;
+    }
+    out
+}
+
+/// Brute force with surfaces: the ray is sampled at steps of at most `h`; where `f` changes
+/// side of a contour value between two samples (a value equal to it counting as above) the
+/// crossing is located by bisection and the DESIGN.md layer composited there (glass:
+/// `T = exp(−κ/|V·N|)` with this pixel's `V`); the cloud between events is integrated by the
+/// midpoint rule; samples on the discarded side of a clip plane count as empty. Returns
+/// (premultiplied colour, T).
+pub fn march_surfaces(
+    field: &mut dyn Field,
+    tf: &TransferFunction,
+    s: &RefSurfaces<'_>,
+    o: DVec3,
+    d: DVec3,
+    h: f64,
+) -> ([f64; 3], [f64; 3]) {
+    let (lo, hi) = field.bounds();
+    let Some((t0, t1)) = ray_box(o, d, lo - 1e-9, hi + 1e-9) else {
+        return ([0.0; 3], [1.0; 3]);
+    };
+    let kept = |x: DVec3| s.clips.iter().all(|c| (x - c.point).dot(c.normal) >= 0.0);
+    let steps = ((t1 - t0) / h).ceil().max(1.0) as usize;
+    let dt = (t1 - t0) / steps as f64;
+    let (mut color, mut trans) = ([0.0f64; 3], [1.0f64; 3]);
+    let cloud =
+        |field: &mut dyn Field, a: f64, b: f64, color: &mut [f64; 3], trans: &mut [f64; 3]| {
+            let x = o + 0.5 * (a + b) * d;
+            if !kept(x) {
+                return;
+            }
+            let Some(f) = field.sample(x) else { return };
+            let Some(bi) = tf.band_index(f) else { return };
+            let band = &tf.bands()[bi];
+            let rho = band.density_at(f) * tf.density_scale();
+            let c = match tf.mode() {
+                tetcloud_render::ColorMode::Constant => band.color,
+                tetcloud_render::ColorMode::Mixture => band.color_at(f),
+            };
+            let len = b - a;
+            for k in 0..3 {
+                let sg = band.sigma.map_or(1.0, |x| x[k]);
+                let tk = (-sg * rho * len).exp();
+                let ik = if sg == 0.0 {
+                    c[k] * rho * len
+                } else {
+                    c[k] / sg * (1.0 - tk)
+                };
+                color[k] += trans[k] * ik;
+                trans[k] *= tk;
+            }
+        };
+    let mut f_prev = field.sample(o + t0 * d);
+    for k in 0..steps {
+        let (a, b) = (t0 + k as f64 * dt, t0 + (k + 1) as f64 * dt);
+        let f_next = field.sample(o + b * d);
+        let (mut f_end, mut t_end) = (f_next, b);
+        if f_next.is_none() && f_prev.is_some() {
+            // Leaving the mesh inside this step: take the value just inside its boundary,
+            // so that a crossing next to the hull is not lost.
+            let (mut x0, mut x1) = (a, b);
+            for _ in 0..60 {
+                let m = 0.5 * (x0 + x1);
+                if field.sample(o + m * d).is_some() {
+                    x0 = m;
+                } else {
+                    x1 = m;
+                }
+            }
+            (f_end, t_end) = (field.sample(o + x0 * d), x0);
+        }
+        // Crossings strictly between the two samples, in ray order.
+        let mut events: Vec<(f64, usize)> = Vec::new();
+        if let (Some(fa), Some(fb)) = (f_prev, f_end) {
+            for (ci, c) in s.contours.iter().enumerate() {
+                if (fa < c.value) != (fb < c.value) {
+                    let (mut x0, mut x1) = (a, t_end);
+                    for _ in 0..60 {
+                        let m = 0.5 * (x0 + x1);
+                        let fm = field.sample(o + m * d).unwrap_or(fa);
+                        if (fm < c.value) == (fa < c.value) {
+                            x0 = m;
+                        } else {
+                            x1 = m;
+                        }
+                    }
+                    events.push((0.5 * (x0 + x1), ci));
+                }
+            }
+        }
+        events.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut start = a;
+        for (tc, ci) in events {
+            cloud(field, start, tc, &mut color, &mut trans);
+            let x = o + tc * d;
+            if kept(x) {
+                let c = &s.contours[ci];
+                let v = -d;
+                let g = (s.gradient)(x);
+                let t = match c.transparency {
+                    tetcloud_render::Transparency::Opacity(al) => 1.0 - al,
+                    tetcloud_render::Transparency::Glass(kappa) => {
+                        let vn = v.dot(g.normalize()).abs();
+                        if vn > 0.0 {
+                            (-kappa / vn).exp()
+                        } else {
+                            0.0
+                        }
+                    }
+                };
+                let e = ref_layer(s, c, g, v, t);
+                for ch in 0..3 {
+                    color[ch] += trans[ch] * e[ch];
+                    trans[ch] *= t;
+                }
+            }
+            start = tc;
+        }
+        cloud(field, start, b, &mut color, &mut trans);
+        f_prev = f_next;
+    }
+    (color, trans)
+}

@@ -1,0 +1,763 @@
+//! Cells with surface layers: contour crossings and clip planes (paper §5–§6).
+//!
+//! A cell whose vertex values straddle a contour value, or that a clip plane cuts, leaves the
+//! fused kernels and is drawn here one pixel at a time:
+//!
+//! 1. **Coverage** exactly as [`crate::raster::scan_cell`] decides it (the same plane
+//!    arithmetic, so shared faces stay seamless), remembering which plane the ray enters and
+//!    leaves by.
+//! 2. **`f` at the entry and exit.** In a cell holding a contour, `f` on a face is evaluated
+//!    from the *face's own* linear function, built from its three corners in ascending
+//!    vertex-id order ([`geom::simplex::triangle_gradient`](tetcloud_geom::simplex)). The
+//!    ray's parameter at a shared face is already bitwise equal in both cells (the fill
+//!    rule), so both cells see the very same `f` there; with the crossing rule of
+//!    [`crate::slicing`] (a value equal to `c` counts as above it) a ray that passes from
+//!    `f < c` to `f ≥ c` through any chain of cells crosses the surface exactly once per
+//!    change of side — the surface is watertight, with no pinholes along cell faces or
+//!    edges and no double layers, even where whole faces lie exactly on the isovalue (integer
+//!    lattice data).
+//! 3. **Slicing** at band breaks and contour values together ([`for_each_slice`]): cloud
+//!    pieces are integrated as everywhere else, each crossing adds a shaded layer
+//!    ([`Shader::layer`]) at the exact point where `f = c` on the ray.
+//! 4. **Normals**: the vertex gradients interpolated barycentrically at the crossing point
+//!    (one affine map per cell), normalized and turned towards the eye. The interpolant is
+//!    continuous across faces, so the surface shades smoothly, without facets. Glass
+//!    transmittance is computed at the contour polygon's vertices (on the cell's edges, from
+//!    the gradients interpolated along them) and interpolated across the polygon, as §6
+//!    prescribes; along a shared face the two polygons share their edge's end values, so the
+//!    glass has no seams either.
+//! 5. **Boxes** holding a contour are split into five tetrahedra by the paper's odd/even rule
+//!    ([`ConvexCells::split_tets`]), so neighbouring boxes split their shared face along the
+//!    same diagonal and their surfaces meet without holes; the five are drawn in their own
+//!    front-to-back order (the corners whose face with the central one faces the eye, then
+//!    the central one, then the rest). Boxes without a contour stay whole.
+//! 6. **Clip planes** are extra faces of the cells they cut; with `cap` a ray that enters or
+//!    leaves a cell through the plane meets an opaque layer coloured by `f` there.
+//!
+//! Each pixel's cell contribution (pieces and layers, front to back) becomes one
+//! [`Segment`], composited in either direction: front-to-back and back-to-front give the same
+//! image, and an opaque layer ends the pixel (early termination).
+
+use tetcloud_geom::{
+    mesh::FACE_VERTICES,
+    orient3d, orient3d_direction,
+    simplex::{signed_volume, tet_gradient, triangle_gradient, vector_interpolant},
+    DMat3, DVec3, Orientation,
+};
+
+use crate::cells::{CellField, ConvexCells, TET_FACES};
+use crate::composite::{Compositing, TileBuffer};
+use crate::integrate::{expm1_nonpositive, integrate_band, BandKernel, Segment};
+use crate::raster::{linear_field_affine, Affine, CellSetup, PixelRect, TileScan, View, CLIP_ID};
+use crate::slicing::{for_each_slice, Slice};
+use crate::surfaces::{cap_color, cap_surface, Shader, Surfaces, Transparency};
+use crate::transfer::TransferFunction;
+
+/// A plane id meaning "no plane": the ray starts in the cell (eye inside, or `t = 0`).
+const NO_PLANE: u8 = u8::MAX;
+
+/// What every special cell of a frame shares.
+pub(crate) struct LayerContext<'a> {
+    pub tf: &'a TransferFunction,
+    pub kernels: &'a [Option<BandKernel>],
+    pub surfaces: &'a Surfaces,
+    pub shader: &'a Shader,
+    /// Per-vertex gradients for the normals (`None`: each tetrahedron's own gradient).
+    pub gradients: Option<&'a [DVec3]>,
+    pub view: &'a View,
+    pub mode: Compositing,
+    pub thr: f64,
+}
+
+/// How a cell meets the clip planes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum ClipFate {
+    /// On the kept side of every plane.
+    Whole,
+    /// Wholly on the discarded side of some plane.
+    Discarded,
+    /// Cut by some planes (bit `k` set for plane `k`), kept by the others.
+    Cut(u8),
+}
+
+/// Classifies vertex positions `pts` against the frame's clip planes.
+pub(crate) fn clip_fate(surfaces: &Surfaces, pts: impl Iterator<Item = DVec3> + Clone) -> ClipFate {
+    let mut cut = 0u8;
+    for (k, plane) in surfaces.clips().iter().enumerate() {
+        let (mut kept, mut dropped) = (false, false);
+        for p in pts.clone() {
+            let d = plane.signed_distance(p);
+            kept |= d > 0.0;
+            dropped |= d < 0.0;
+        }
+        match (kept, dropped) {
+            (false, _) => return ClipFate::Discarded,
+            (true, true) => cut |= 1 << k,
+            (true, false) => {}
+        }
+    }
+    if cut == 0 {
+        ClipFate::Whole
+    } else {
+        ClipFate::Cut(cut)
+    }
+}
+
+/// A tile worker's scratch for special cells.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct LayerScratch {
+    polygons: Vec<Option<Polygon>>,
+}
+
+/// Draws a special cell (see the module docs) into `buf`; returns the fragments drawn.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn draw_cell<M: ConvexCells + ?Sized>(
+    ctx: &LayerContext<'_>,
+    mesh: &M,
+    values: &[f64],
+    cell: usize,
+    rect: PixelRect,
+    setup: &mut CellSetup,
+    scan: &TileScan,
+    buf: &mut TileBuffer,
+    scratch: &mut LayerScratch,
+) -> u64 {
+    let verts = mesh.cell_vertices(cell);
+    let points = mesh.points();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &v in verts {
+        lo = lo.min(values[v as usize]);
+        hi = hi.max(values[v as usize]);
+    }
+    let has_levels = ctx.surfaces.has_level_in(lo, hi);
+    if verts.len() == 4 {
+        let ids = [verts[0], verts[1], verts[2], verts[3]];
+        return draw_tet(ctx, points, values, ids, rect, setup, scan, buf, scratch);
+    }
+    if has_levels {
+        if let Some(tets) = mesh.split_tets(cell) {
+            let mut total = 0;
+            for t in split_order(points, &tets, ctx.view) {
+                total += draw_tet(
+                    ctx, points, values, tets[t], rect, setup, scan, buf, scratch,
+                );
+            }
+            return total;
+        }
+    }
+    // A clipped cell without contours (or one that cannot be split): its own field.
+    let ClipFate::Cut(cut) = clip_fate(ctx.surfaces, verts.iter().map(|&v| points[v as usize]))
+    else {
+        return 0; // whole cells do not come here; discarded ones draw nothing
+    };
+    if setup.prepare(mesh, values, cell, ctx.view).is_err() {
+        return 0;
+    }
+    add_clips(ctx, setup, cut);
+    let cell = LayerCell::without_contours(setup);
+    scan_layers(ctx, &cell, setup, rect, scan, buf, &[])
+}
+
+/// Draws one tetrahedron (of the mesh, or of a split box) with its contour layers and clip
+/// planes.
+#[allow(clippy::too_many_arguments)]
+fn draw_tet(
+    ctx: &LayerContext<'_>,
+    points: &[DVec3],
+    values: &[f64],
+    ids: [u32; 4],
+    rect: PixelRect,
+    setup: &mut CellSetup,
+    scan: &TileScan,
+    buf: &mut TileBuffer,
+    scratch: &mut LayerScratch,
+) -> u64 {
+    let p = ids.map(|v| points[v as usize]);
+    let cut = match clip_fate(ctx.surfaces, p.iter().copied()) {
+        ClipFate::Discarded => return 0,
+        ClipFate::Whole => 0,
+        ClipFate::Cut(c) => c,
+    };
+    let f = ids.map(|v| values[v as usize]);
+    let gradient = tet_gradient(p, f).unwrap_or(DVec3::ZERO);
+    let field = CellField::Linear {
+        origin: p[0],
+        value: f[0],
+        gradient,
+    };
+    setup.prepare_cell(points, &ids, TET_FACES, field, ctx.view);
+    add_clips(ctx, setup, cut);
+    let cell = LayerCell::tet(ctx, points, values, ids, gradient, &mut scratch.polygons);
+    scan_layers(ctx, &cell, setup, rect, scan, buf, &scratch.polygons)
+}
+
+fn add_clips(ctx: &LayerContext<'_>, setup: &mut CellSetup, cut: u8) {
+    for (k, plane) in ctx.surfaces.clips().iter().enumerate() {
+        if cut & (1 << k) != 0 {
+            setup.add_clip(plane, k, ctx.view);
+        }
+    }
+}
+
+/// The front-to-back order of the five tetrahedra of a split box: `tets[0]` is the central
+/// one, each other shares a face with it and is drawn first when the eye is on its side of
+/// that face (exact `orient3d`; `orient3d_direction` for orthographic views).
+fn split_order(points: &[DVec3], tets: &[[u32; 4]; 5], view: &View) -> [usize; 5] {
+    let central = tets[0];
+    let (mut front, mut back) = ([0usize; 4], [0usize; 4]);
+    let (mut nf, mut nb) = (0, 0);
+    for (k, t) in tets.iter().enumerate().skip(1) {
+        let shared: Vec<u32> = t.iter().copied().filter(|v| central.contains(v)).collect();
+        let apex = t.iter().copied().find(|v| !central.contains(v));
+        let (Some(apex), [a, b, c]) = (apex, shared.as_slice()) else {
+            back[nb] = k;
+            nb += 1;
+            continue;
+        };
+        let [a, b, c] = [*a, *b, *c].map(|v| points[v as usize]);
+        let apex_side = orient3d(a, b, c, points[apex as usize]);
+        let eye_side = if view.perspective {
+            orient3d(a, b, c, view.eye)
+        } else {
+            match orient3d_direction(a, b, c, view.forward) {
+                Orientation::Positive => Orientation::Negative,
+                Orientation::Negative => Orientation::Positive,
+                Orientation::Zero => Orientation::Zero,
+            }
+        };
+        if eye_side == apex_side {
+            front[nf] = k;
+            nf += 1;
+        } else {
+            back[nb] = k;
+            nb += 1;
+        }
+    }
+    let mut order = [0usize; 5];
+    order[..nf].copy_from_slice(&front[..nf]);
+    order[nf] = 0;
+    order[nf + 1..].copy_from_slice(&back[..nb]);
+    order
+}
+
+/// The odd/even split of box `corners` (VTK hexahedron order) into five positive
+/// tetrahedra, the central one first; `even0` says whether corner 0 has an even lattice index
+/// sum. Each box face is cut along the diagonal joining its two even corners, so neighbouring
+/// boxes agree.
+#[must_use]
+pub(crate) fn five_tets(points: &[DVec3], corners: [u32; 8], even0: bool) -> [[u32; 4]; 5] {
+    // Corner offsets in VTK order: 0 (000), 1 (100), 2 (110), 3 (010), 4 (001), 5 (101),
+    // 6 (111), 7 (011). The even corners of a box whose corner 0 is even are 0, 2, 5, 7.
+    const EVEN: [[usize; 4]; 5] = [
+        [0, 2, 5, 7],
+        [1, 0, 2, 5],
+        [3, 0, 2, 7],
+        [4, 0, 5, 7],
+        [6, 2, 5, 7],
+    ];
+    const ODD: [[usize; 4]; 5] = [
+        [1, 3, 4, 6],
+        [0, 1, 3, 4],
+        [2, 1, 3, 6],
+        [5, 1, 4, 6],
+        [7, 3, 4, 6],
+    ];
+    let pattern = if even0 { EVEN } else { ODD };
+    pattern.map(|slots| {
+        let mut t = slots.map(|s| corners[s]);
+        if signed_volume(t.map(|v| points[v as usize])) < 0.0 {
+            t.swap(2, 3);
+        }
+        t
+    })
+}
+
+/// A special cell prepared for its pixels.
+struct LayerCell {
+    /// `f` on each face of a tetrahedron holding a contour, from the face's own corners.
+    face_fields: [Option<(Affine, Affine)>; 4],
+    /// Crossed contour levels `levels[first..first + count]`.
+    first_level: usize,
+    /// The gradient interpolant: `p0`, the gradient at `p0` and the matrix `M`.
+    normals: Option<(DVec3, DVec3, DMat3)>,
+    /// The cell's own gradient (normal fallback).
+    gradient: DVec3,
+}
+
+/// A contour polygon (3 or 4 corners on the cell's edges) with the glass transmittance at
+/// each corner, for interpolating it across the polygon.
+#[derive(Clone, Copy, Debug)]
+struct Polygon {
+    n: usize,
+    /// Corners projected to the plane of the two axes other than `drop`.
+    uv: [[f64; 2]; 4],
+    t: [f64; 4],
+    drop: usize,
+}
+
+impl LayerCell {
+    fn without_contours(setup: &CellSetup) -> Self {
+        let gradient = match setup.general_field() {
+            Some(CellField::Linear { gradient, .. }) => *gradient,
+            _ => DVec3::ZERO,
+        };
+        Self {
+            face_fields: [None; 4],
+            first_level: 0,
+            normals: None,
+            gradient,
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn tet(
+        ctx: &LayerContext<'_>,
+        points: &[DVec3],
+        values: &[f64],
+        ids: [u32; 4],
+        gradient: DVec3,
+        polygons: &mut Vec<Option<Polygon>>,
+    ) -> Self {
+        let p = ids.map(|v| points[v as usize]);
+        let f = ids.map(|v| values[v as usize]);
+        let (lo, hi) = f
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
+        let levels = ctx.surfaces.levels();
+        let first_level = levels.partition_point(|&c| c <= lo);
+        let last_level = levels.partition_point(|&c| c <= hi);
+        polygons.clear();
+        let mut face_fields = [None; 4];
+        if first_level < last_level {
+            for (k, slots) in FACE_VERTICES.iter().enumerate() {
+                let mut face = slots.map(|s| ids[s]);
+                face.sort_unstable();
+                let fp = face.map(|v| points[v as usize]);
+                let fv = face.map(|v| values[v as usize]);
+                if let Some(g) = triangle_gradient(fp, fv) {
+                    face_fields[k] = Some(linear_field_affine(ctx.view, fp[0], fv[0], g));
+                }
+            }
+        }
+        let vertex_gradients = ctx
+            .gradients
+            .map(|gs| ids.map(|v| gs[v as usize]))
+            .filter(|g| g.iter().all(|x| x.is_finite()));
+        let normals =
+            vertex_gradients.and_then(|g| vector_interpolant(p, g).map(|m| (p[0], g[0], m)));
+        for (k, contour) in ctx.surfaces.contours()[first_level..last_level]
+            .iter()
+            .enumerate()
+        {
+            let _ = k;
+            polygons.push(match contour.transparency {
+                Transparency::Glass(kappa) => Some(glass_polygon(
+                    ctx,
+                    &p,
+                    &f,
+                    &ids,
+                    vertex_gradients.as_ref(),
+                    gradient,
+                    contour.value,
+                    kappa,
+                )),
+                Transparency::Opacity(_) => None,
+            });
+        }
+        Self {
+            face_fields,
+            first_level,
+            normals,
+            gradient,
+        }
+    }
+
+    /// The unit normal at `x` facing the viewer (`v` towards the eye).
+    #[inline]
+    fn normal_at(&self, x: DVec3, v: DVec3) -> DVec3 {
+        let raw = match self.normals {
+            Some((p0, g0, m)) => g0 + m * (x - p0),
+            None => self.gradient,
+        };
+        let n = unit_or(raw, self.gradient, v);
+        if n.dot(v) < 0.0 {
+            -n
+        } else {
+            n
+        }
+    }
+}
+
+/// `a` normalized, else `b` normalized, else `c` (which is a unit vector).
+#[inline]
+fn unit_or(a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
+    a.try_normalize().or_else(|| b.try_normalize()).unwrap_or(c)
+}
+
+/// The glass polygon of level `c` in a tetrahedron: its corners on the edges whose ends lie
+/// on both sides of `c` (a value equal to `c` counts as above), each corner interpolated from
+/// the edge's lower-id end, so that the two cells sharing an edge agree bitwise.
+#[allow(clippy::too_many_arguments)]
+fn glass_polygon(
+    ctx: &LayerContext<'_>,
+    p: &[DVec3; 4],
+    f: &[f64; 4],
+    ids: &[u32; 4],
+    vertex_gradients: Option<&[DVec3; 4]>,
+    gradient: DVec3,
+    c: f64,
+    kappa: f64,
+) -> Polygon {
+    let below: Vec<usize> = (0..4).filter(|&i| f[i] < c).collect();
+    let above: Vec<usize> = (0..4).filter(|&i| f[i] >= c).collect();
+    let edges: Vec<(usize, usize)> = match (below.as_slice(), above.as_slice()) {
+        ([a], rest) | (rest, [a]) if rest.len() == 3 => rest.iter().map(|&b| (*a, b)).collect(),
+        ([a0, a1], [b0, b1]) => vec![(*a0, *b0), (*a0, *b1), (*a1, *b1), (*a1, *b0)],
+        _ => Vec::new(),
+    };
+    let drop = {
+        let g = gradient.abs();
+        if g.x >= g.y && g.x >= g.z {
+            0
+        } else if g.y >= g.z {
+            1
+        } else {
+            2
+        }
+    };
+    let mut poly = Polygon {
+        n: edges.len(),
+        uv: [[0.0; 2]; 4],
+        t: [1.0; 4],
+        drop,
+    };
+    for (k, &(a, b)) in edges.iter().enumerate() {
+        let (a, b) = if ids[a] < ids[b] { (a, b) } else { (b, a) };
+        let s = (c - f[a]) / (f[b] - f[a]);
+        let x = p[a] + s * (p[b] - p[a]);
+        let g = match vertex_gradients {
+            Some(g) => g[a] + s * (g[b] - g[a]),
+            None => gradient,
+        };
+        let v = if ctx.view.perspective {
+            (ctx.view.eye - x).normalize_or(-ctx.view.forward)
+        } else {
+            -ctx.view.forward
+        };
+        let n = unit_or(g, gradient, v);
+        let vn = v.dot(n).abs();
+        poly.t[k] = if vn > 0.0 { (-kappa / vn).exp() } else { 0.0 };
+        poly.uv[k] = project(x, drop);
+    }
+    poly
+}
+
+#[inline]
+fn project(x: DVec3, drop: usize) -> [f64; 2] {
+    match drop {
+        0 => [x.y, x.z],
+        1 => [x.z, x.x],
+        _ => [x.x, x.y],
+    }
+}
+
+impl Polygon {
+    /// The transmittance at `x` (on the polygon's plane): barycentric over the fan triangle
+    /// that holds it, clamped for points that rounding puts just outside.
+    fn transmittance_at(&self, x: DVec3) -> f64 {
+        let q = project(x, self.drop);
+        let tri = |a: usize, b: usize, c: usize| -> ([f64; 3], f64) {
+            let (pa, pb, pc) = (self.uv[a], self.uv[b], self.uv[c]);
+            let det = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pc[0] - pa[0]) * (pb[1] - pa[1]);
+            if det == 0.0 || !det.is_finite() {
+                return ([1.0 / 3.0; 3], f64::NEG_INFINITY);
+            }
+            let wb = ((q[0] - pa[0]) * (pc[1] - pa[1]) - (pc[0] - pa[0]) * (q[1] - pa[1])) / det;
+            let wc = ((pb[0] - pa[0]) * (q[1] - pa[1]) - (q[0] - pa[0]) * (pb[1] - pa[1])) / det;
+            let w = [1.0 - wb - wc, wb, wc];
+            let worst = w[0].min(w[1]).min(w[2]);
+            (w, worst)
+        };
+        let blend = |w: [f64; 3], k: [usize; 3]| {
+            let w = w.map(|x| x.max(0.0));
+            let sum = w[0] + w[1] + w[2];
+            if sum > 0.0 {
+                (w[0] * self.t[k[0]] + w[1] * self.t[k[1]] + w[2] * self.t[k[2]]) / sum
+            } else {
+                (self.t[k[0]] + self.t[k[1]] + self.t[k[2]]) / 3.0
+            }
+        };
+        match self.n {
+            3 => blend(tri(0, 1, 2).0, [0, 1, 2]),
+            4 => {
+                let (w1, m1) = tri(0, 1, 2);
+                let (w2, m2) = tri(0, 2, 3);
+                if m1 >= m2 {
+                    blend(w1, [0, 1, 2])
+                } else {
+                    blend(w2, [0, 2, 3])
+                }
+            }
+            _ => 1.0,
+        }
+    }
+}
+
+/// Scans the prepared cell's pixels in `rect` and composites each covered live pixel's
+/// contribution.
+fn scan_layers(
+    ctx: &LayerContext<'_>,
+    cell: &LayerCell,
+    setup: &CellSetup,
+    rect: PixelRect,
+    scan: &TileScan,
+    buf: &mut TileBuffer,
+    polygons: &[Option<Polygon>],
+) -> u64 {
+    let planes = setup.planes();
+    let view = ctx.view;
+    let tile = scan.rect;
+    let mut count = 0u64;
+    for j in rect.y0..rect.y1 {
+        let Some((x0, x1)) = setup.row_span(rect, j) else {
+            continue;
+        };
+        let jf = f64::from(j);
+        let row = (j - tile.y0) as usize * scan.tw;
+        for i in x0..x1 {
+            let fi = f64::from(i);
+            // Coverage and the entry and exit planes, with raster.rs's arithmetic.
+            let edge_ok = planes.edge.iter().all(|a| {
+                let x = a.row(jf) + a.di * fi;
+                let tie = a.di < 0.0 || (a.di == 0.0 && a.dj < 0.0);
+                x < 0.0 || (x == 0.0 && tie)
+            });
+            if !edge_ok {
+                continue;
+            }
+            let (t_in, id_in, t_out, id_out) = if view.perspective {
+                let (mut w_in, mut id_in) = (f64::INFINITY, NO_PLANE);
+                for (a, &id) in planes.front.iter().zip(planes.front_id) {
+                    let w = a.row(jf) + a.di * fi;
+                    if w < w_in {
+                        (w_in, id_in) = (w, id);
+                    }
+                }
+                let (mut w_out, mut id_out) = (0.0f64, NO_PLANE);
+                for (a, &id) in planes.back.iter().zip(planes.back_id) {
+                    let w = a.row(jf) + a.di * fi;
+                    if w > w_out {
+                        (w_out, id_out) = (w, id);
+                    }
+                }
+                if !(w_in > w_out && w_out > 0.0) {
+                    continue;
+                }
+                (1.0 / w_in, id_in, 1.0 / w_out, id_out)
+            } else {
+                let (mut t_in, mut id_in) = (0.0f64, NO_PLANE);
+                for (a, &id) in planes.front.iter().zip(planes.front_id) {
+                    let t = a.row(jf) + a.di * fi;
+                    if t > t_in {
+                        (t_in, id_in) = (t, id);
+                    }
+                }
+                let (mut t_out, mut id_out) = (f64::INFINITY, NO_PLANE);
+                for (a, &id) in planes.back.iter().zip(planes.back_id) {
+                    let t = a.row(jf) + a.di * fi;
+                    if t < t_out {
+                        (t_out, id_out) = (t, id);
+                    }
+                }
+                if !(t_in < t_out && t_out < f64::INFINITY) {
+                    continue;
+                }
+                (t_in, id_in, t_out, id_out)
+            };
+            let p = row + (i - tile.x0) as usize;
+            if ctx.thr > 0.0 && !buf.is_live_with_run(p, ctx.thr) {
+                continue;
+            }
+            count += 1;
+            let k = if view.perspective { scan.k[p] } else { 1.0 };
+            let ray = RayAt::new(view, fi, jf, k);
+            let seg = fragment(
+                ctx,
+                cell,
+                setup,
+                polygons,
+                &ray,
+                (t_in, id_in),
+                (t_out, id_out),
+                (fi, jf),
+            );
+            buf.flush(p, ctx.kernels);
+            buf.add(p, &seg, ctx.mode);
+            buf.end_fragment(p, ctx.thr);
+        }
+    }
+    count
+}
+
+/// A pixel's ray: `x(t) = origin + t·dir` (perspective: `dir` unnormalized, `t = τ`), the
+/// world length per unit of `t`, and the unit vector towards the eye.
+struct RayAt {
+    origin: DVec3,
+    dir: DVec3,
+    scale: f64,
+    to_eye: DVec3,
+}
+
+impl RayAt {
+    #[inline]
+    fn new(view: &View, fi: f64, jf: f64, k: f64) -> Self {
+        let u = view.du * fi + view.u0;
+        let v = view.dv * jf + view.v0;
+        if view.perspective {
+            let dir = view.forward + u * view.right + v * view.up;
+            Self {
+                origin: view.eye,
+                dir,
+                scale: k,
+                to_eye: -dir / k,
+            }
+        } else {
+            Self {
+                origin: view.eye + u * view.right + v * view.up,
+                dir: view.forward,
+                scale: 1.0,
+                to_eye: -view.forward,
+            }
+        }
+    }
+
+    #[inline]
+    fn at(&self, t: f64) -> DVec3 {
+        self.origin + t * self.dir
+    }
+}
+
+/// `f` where the ray meets plane `id` at `t` (or starts, for [`NO_PLANE`]).
+#[inline]
+fn f_at(
+    cell: &LayerCell,
+    setup: &CellSetup,
+    ray: &RayAt,
+    view: &View,
+    id: u8,
+    t: f64,
+    ij: (f64, f64),
+) -> f64 {
+    let (fi, jf) = ij;
+    let eval = |(fe, g): (Affine, Affine)| {
+        if view.perspective {
+            fe.c + t * (g.row(jf) + g.di * fi)
+        } else {
+            (fe.row(jf) + fe.di * fi) + t * g.c
+        }
+    };
+    if let Some(ff) = cell.face_fields.get(id as usize).copied().flatten() {
+        return eval(ff);
+    }
+    match setup.linear_field() {
+        Some(lin) => eval(lin),
+        None => setup.general_field().map_or(0.0, |fld| fld.eval(ray.at(t))),
+    }
+}
+
+/// The cell's contribution along one pixel's ray: cloud pieces and surface layers, front to
+/// back, as one segment.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn fragment(
+    ctx: &LayerContext<'_>,
+    cell: &LayerCell,
+    setup: &CellSetup,
+    polygons: &[Option<Polygon>],
+    ray: &RayAt,
+    (t_in, id_in): (f64, u8),
+    (t_out, id_out): (f64, u8),
+    ij: (f64, f64),
+) -> Segment {
+    let view = ctx.view;
+    let f_in = f_at(cell, setup, ray, view, id_in, t_in, ij);
+    let f_out = f_at(cell, setup, ray, view, id_out, t_out, ij);
+    let cap_range = ctx.surfaces.cap_range();
+    let cap = |id: u8, t: f64, f: f64| -> Option<Segment> {
+        let k = id.checked_sub(CLIP_ID)? as usize;
+        let plane = ctx.surfaces.clips().get(k).filter(|c| c.cap)?;
+        let v = ray.to_eye;
+        let n = unit_or(plane.normal, DVec3::Z, v);
+        let n = if n.dot(v) < 0.0 { -n } else { n };
+        let _ = t;
+        Some(
+            ctx.shader
+                .layer(&cap_surface(cap_color(f, cap_range)), n, v, 0.0),
+        )
+    };
+    if id_in != NO_PLANE {
+        if let Some(layer) = cap(id_in, t_in, f_in) {
+            return layer; // opaque: nothing behind it shows
+        }
+    }
+    let length = ray.scale * (t_out - t_in);
+    let (x_in, x_out) = (ray.at(t_in), ray.at(t_out));
+    let mut acc = Segment::EMPTY;
+    let tf = ctx.tf;
+    let contours = ctx.surfaces.contours();
+    for_each_slice(
+        tf,
+        ctx.surfaces.levels(),
+        length,
+        f_in,
+        f_out,
+        |s| match s {
+            Slice::Piece {
+                band,
+                length,
+                f_a,
+                f_b,
+            } => {
+                let seg = match &ctx.kernels[band] {
+                    Some(k) => k.segment(
+                        expm1_nonpositive(-k.depth(length, f_a, f_b)),
+                        tf.mode(),
+                        f_a,
+                        f_b,
+                    ),
+                    None => integrate_band(
+                        &tf.bands()[band],
+                        tf.density_scale(),
+                        tf.mode(),
+                        length,
+                        f_a,
+                        f_b,
+                    ),
+                };
+                acc = acc.then(seg);
+            }
+            Slice::Crossing { contour, at } => {
+                let surface = &contours[contour];
+                let x = x_in + at * (x_out - x_in);
+                let v = ray.to_eye;
+                let n = cell.normal_at(x, v);
+                let t = match surface.transparency {
+                    Transparency::Opacity(a) => 1.0 - a,
+                    Transparency::Glass(_) => contour
+                        .checked_sub(cell.first_level)
+                        .and_then(|k| polygons.get(k).copied().flatten())
+                        .map_or(1.0, |poly| poly.transmittance_at(x)),
+                };
+                acc = acc.then(ctx.shader.layer(surface, n, v, t));
+            }
+        },
+    );
+    if id_out != NO_PLANE {
+        if let Some(layer) = cap(id_out, t_out, f_out) {
+            acc = acc.then(layer);
+        }
+    }
+    acc
+}
