@@ -49,6 +49,26 @@
 //! vertex error is 5.3e7 (Average), 98 (VolumeWeighted) and 0.91 (LeastSquares). Hence
 //! [`Estimator::LeastSquares`] is the default; `Average` is kept because it is the paper's.
 //!
+//! **Contour normals** (test `normals`, which prints this table): the angle between the
+//! shading normal — vertex gradients interpolated barycentrically at points of the contour
+//! `|p| = 0.5` of the sphere field, as the renderer does — and the true sphere normal:
+//!
+//! | points | estimator | mean angle | 95th percentile | max |
+//! |---|---|---|---|---|
+//! | 4000 uniform | Average | 1.94° | 4.17° | 18.9° |
+//! | 4000 uniform | VolumeWeighted | 3.06° | 6.47° | 11.9° |
+//! | 4000 uniform | LeastSquares | 2.63° | 5.66° | 9.2° |
+//! | 32000 uniform | Average | 1.01° | 2.18° | 5.6° |
+//! | 32000 uniform | VolumeWeighted | 1.55° | 3.33° | 6.2° |
+//! | 32000 uniform | LeastSquares | 1.32° | 2.81° | 6.3° |
+//! | 21³ lattice jittered 1e-6 | Average | 93.2° | 137.9° | 180° |
+//! | 21³ lattice jittered 1e-6 | VolumeWeighted | 1.26° | 2.70° | 4.1° |
+//! | 21³ lattice jittered 1e-6 | LeastSquares | 1.84° | 3.99° | 5.9° |
+//!
+//! No estimator wins everywhere: the plain average is the best on uniform random points and
+//! useless next to slivers; volume weighting is the reverse. Least squares has the best worst
+//! case, which is why it is the default (the test asserts that it is).
+//!
 //! Exactness on linear fields (tests, every estimator, random Delaunay meshes and lattices,
 //! scaled by `2^±30` and translated): relative error below `1e-12` when the values are the
 //! correctly rounded field values. The limit is the data, not the arithmetic: a value error

@@ -127,8 +127,13 @@ fn main() {
         }
     }
     println!(
-        "{scene}: {} tets, {} transparent, {} outside, {} cell-tiles, {} fragments",
-        st.cells, st.culled_transparent, st.culled_outside, st.cell_tiles, st.fragments
+        "{scene}: {} tets, {} transparent, {} outside, {} with layers, {} cell-tiles, {} fragments",
+        st.cells,
+        st.culled_transparent,
+        st.culled_outside,
+        st.layered_cells,
+        st.cell_tiles,
+        st.fragments
     );
     println!(
         "min frame {:.2} ms over {runs} runs (setup {:.2} ms, tiles {:.2} ms); {:.1} Mfrag/s",

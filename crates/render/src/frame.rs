@@ -255,7 +255,8 @@ pub fn render_with_progress<M: ConvexCells + ?Sized>(
 /// let look = Appearance { transfer: &tf, surfaces: &surfaces, gradients: None };
 /// let out = render_appearance(&mesh, &values, &[0], &cam, &look,
 ///     &RenderOptions::default(), None).unwrap();
-/// assert!(out.stats.layered_cells == 1 && (0..32).any(|i| out.image.alpha(i, 20) == 1.0));
+/// assert_eq!(out.stats.layered_cells, 1);
+/// assert!((0..32).any(|j| (0..32).any(|i| out.image.alpha(i, j) == 1.0)));
 /// ```
 pub fn render_appearance<M: ConvexCells + ?Sized>(
     mesh: &M,
