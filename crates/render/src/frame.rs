@@ -20,13 +20,16 @@ use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
 use crate::fast::{scan_tent_depths, tent, Tent};
 use crate::integrate::{expm1_nonpositive, integrate_band, integrate_segment_with, BandKernel};
-use crate::layers::{clip_fate, draw_cell, ClipFate, LayerContext, LayerScratch};
+use crate::cells::CellField;
+use crate::layers::{
+    clip_fate, draw_cell, finish_fragment, ClipFate, LayerCell, LayerContext, LayerScratch,
+};
 use crate::output::{Image, TileRow};
 use crate::raster::{
     scan_cell, screen_bounds, CellSetup, Fragments, PixelRect, SetupError, TileScan, View,
     MAX_FACES,
 };
-use crate::runs::{scan_tet_direct, scan_tet_runs};
+use crate::runs::{scan_tet_direct, scan_tet_runs, LaneExclusion};
 use crate::slicing::for_each_piece;
 use crate::surfaces::{Shader, Surfaces};
 use crate::transfer::{ColorMode, TransferFunction};
@@ -423,6 +426,8 @@ fn render_frame<M: ConvexCells + ?Sized>(
             Compositing::FrontToBack => options.termination,
             Compositing::BackToFront => 0.0,
         },
+        accumulate: options.compositing == Compositing::FrontToBack
+            && tf.mode() == ColorMode::Constant,
     };
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = bins.len();
@@ -584,20 +589,6 @@ fn render_tile<M: ConvexCells + ?Sized>(
         let Some(rect) = r.intersect(&tile) else {
             return;
         };
-        if binned.layered {
-            total += draw_cell(
-                layers,
-                mesh,
-                values,
-                c as usize,
-                rect,
-                setup,
-                scan,
-                buf,
-                layer_scratch,
-            );
-            return;
-        }
         if let Err(SetupError::TooManyFaces(_)) = setup.prepare(mesh, values, c as usize, view) {
             return; // rejected by validate()
         }
@@ -625,6 +616,84 @@ fn render_tile<M: ConvexCells + ?Sized>(
                     .enumerate()
                     .all(|(b, r)| b == band || !(r.range[0] <= hi && lo < r.range[1]))
         });
+        if binned.layered {
+            // A tetrahedron holding contours, seen from outside, in one grey band: the fused
+            // kernels take every pixel but those that cross a contour value or come close to
+            // one, which are finished (or redone exactly) with their layers.
+            let verts = mesh.cell_vertices(c as usize);
+            let route = (verts.len() == 4 && layers.surfaces.clips().is_empty() && alone)
+                .then_some(kernel)
+                .flatten()
+                .zip(setup.small_tet())
+                .filter(|_| fused || direct);
+            if let (Some(((band, kern), tet)), CellField::Linear { gradient, .. }) =
+                (route, mesh.cell_field(c as usize, values))
+            {
+                let ids = [verts[0], verts[1], verts[2], verts[3]];
+                let cell = LayerCell::tet(
+                    layers,
+                    mesh.points(),
+                    values,
+                    ids,
+                    gradient,
+                    &mut layer_scratch.polygons,
+                );
+                let exclude = LaneExclusion {
+                    levels: cell.levels(layers.surfaces),
+                    near: cell.near(),
+                };
+                if exclude.levels.len() <= 4 {
+                    frags.count = 0;
+                    let below = below_end[band];
+                    if fused {
+                        let runs = buf.runs_mut();
+                        let b = band as u32;
+                        let counts = if view.perspective {
+                            scan_tet_runs::<true>(
+                                setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
+                            )
+                        } else {
+                            scan_tet_runs::<false>(
+                                setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
+                            )
+                        };
+                        total += counts.fragments;
+                        buf.live -= counts.terminated;
+                    } else {
+                        let cm = tf.mode();
+                        total += if view.perspective {
+                            scan_tet_direct::<true>(
+                                setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude,
+                                frags,
+                            )
+                        } else {
+                            scan_tet_direct::<false>(
+                                setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude,
+                                frags,
+                            )
+                        };
+                    }
+                    let polygons = &layer_scratch.polygons;
+                    total += for_live(buf, frags, thr, |buf, q, p| {
+                        let frag = (frags.length[q], frags.f_in[q], frags.f_out[q]);
+                        finish_fragment(layers, &cell, setup, scan, buf, polygons, p, frag);
+                    });
+                    return;
+                }
+            }
+            total += draw_cell(
+                layers,
+                mesh,
+                values,
+                c as usize,
+                rect,
+                setup,
+                scan,
+                buf,
+                layer_scratch,
+            );
+            return;
+        }
         // The fast mode's tents, for cells whose values stay inside one band: across a
         // break the density or colour changes within the cell, which interpolation from
         // one ray cannot follow, so those cells are rendered exactly.
@@ -667,9 +736,31 @@ fn render_tile<M: ConvexCells + ?Sized>(
                 let band = band as u32;
                 let below = below_end[band as usize];
                 let counts = if view.perspective {
-                    scan_tet_runs::<true>(setup, &tet, rect, scan, kern, band, below, runs, frags)
+                    scan_tet_runs::<true>(
+                        setup,
+                        &tet,
+                        rect,
+                        scan,
+                        kern,
+                        band,
+                        below,
+                        runs,
+                        LaneExclusion::NONE,
+                        frags,
+                    )
                 } else {
-                    scan_tet_runs::<false>(setup, &tet, rect, scan, kern, band, below, runs, frags)
+                    scan_tet_runs::<false>(
+                        setup,
+                        &tet,
+                        rect,
+                        scan,
+                        kern,
+                        band,
+                        below,
+                        runs,
+                        LaneExclusion::NONE,
+                        frags,
+                    )
                 };
                 total += counts.fragments;
                 buf.live -= counts.terminated;
@@ -686,9 +777,15 @@ fn render_tile<M: ConvexCells + ?Sized>(
             frags.count = 0;
             let (below, cm) = (below_end[band], tf.mode());
             total += if view.perspective {
-                scan_tet_direct::<true>(setup, &tet, rect, scan, kern, below, cm, buf, thr, frags)
+                let none = LaneExclusion::NONE;
+                scan_tet_direct::<true>(
+                    setup, &tet, rect, scan, kern, below, cm, buf, thr, none, frags,
+                )
             } else {
-                scan_tet_direct::<false>(setup, &tet, rect, scan, kern, below, cm, buf, thr, frags)
+                let none = LaneExclusion::NONE;
+                scan_tet_direct::<false>(
+                    setup, &tet, rect, scan, kern, below, cm, buf, thr, none, frags,
+                )
             };
             total += for_live(buf, frags, thr, |buf, q, p| {
                 let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);

@@ -51,6 +51,7 @@ use crate::integrate::{expm1_nonpositive, integrate_band, BandKernel, Segment};
 use crate::raster::{linear_field_affine, Affine, CellSetup, PixelRect, TileScan, View, CLIP_ID};
 use crate::slicing::{for_each_slice, Slice};
 use crate::surfaces::{cap_color, cap_surface, Shader, Surfaces, Transparency};
+
 use crate::transfer::TransferFunction;
 
 /// A plane id meaning "no plane": the ray starts in the cell (eye inside, or `t = 0`).
@@ -67,6 +68,8 @@ pub(crate) struct LayerContext<'a> {
     pub view: &'a View,
     pub mode: Compositing,
     pub thr: f64,
+    /// Front to back with constant band colours: grey-band pieces join the depth runs.
+    pub accumulate: bool,
 }
 
 /// How a cell meets the clip planes.
@@ -106,7 +109,7 @@ pub(crate) fn clip_fate(surfaces: &Surfaces, pts: impl Iterator<Item = DVec3> + 
 /// A tile worker's scratch for special cells.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct LayerScratch {
-    polygons: Vec<Option<Polygon>>,
+    pub polygons: Vec<Option<Polygon>>,
 }
 
 /// Draws a special cell (see the module docs) into `buf`; returns the fragments drawn.
@@ -273,11 +276,17 @@ pub(crate) fn five_tets(points: &[DVec3], corners: [u32; 8], even0: bool) -> [[u
 }
 
 /// A special cell prepared for its pixels.
-struct LayerCell {
+pub(crate) struct LayerCell {
     /// `f` on each face of a tetrahedron holding a contour, from the face's own corners.
     face_fields: [Option<(Affine, Affine)>; 4],
-    /// Crossed contour levels `levels[first..first + count]`.
+    /// The contour levels the cell's values straddle: `levels[first_level..last_level]`.
     first_level: usize,
+    last_level: usize,
+    /// A bound on how far `f` from the cell's own field and from a face's field may differ
+    /// at one point (rounding, and the fields' residuals at their corners): a crossing is
+    /// decided from the cell's field only when both ends are farther than this from the
+    /// level.
+    near: f64,
     /// The gradient interpolant: `p0`, the gradient at `p0` and the matrix `M`.
     normals: Option<(DVec3, DVec3, DMat3)>,
     /// The cell's own gradient (normal fallback).
@@ -287,7 +296,7 @@ struct LayerCell {
 /// A contour polygon (3 or 4 corners on the cell's edges) with the glass transmittance at
 /// each corner, for interpolating it across the polygon.
 #[derive(Clone, Copy, Debug)]
-struct Polygon {
+pub(crate) struct Polygon {
     n: usize,
     /// Corners projected to the plane of the two axes other than `drop`.
     uv: [[f64; 2]; 4],
@@ -304,13 +313,15 @@ impl LayerCell {
         Self {
             face_fields: [None; 4],
             first_level: 0,
+            last_level: 0,
+            near: f64::INFINITY,
             normals: None,
             gradient,
         }
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn tet(
+    pub fn tet(
         ctx: &LayerContext<'_>,
         points: &[DVec3],
         values: &[f64],
@@ -330,17 +341,37 @@ impl LayerCell {
         let last_level = levels.partition_point(|&c| c <= hi);
         polygons.clear();
         let mut face_fields = [None; 4];
+        // Rounding of f = value + g·(x − origin) along rays from the eye, and each field's
+        // misfit at its own corners (a poorly conditioned face gradient shows up there).
+        let reach = p
+            .iter()
+            .map(|&x| (x - ctx.view.eye).abs().element_sum())
+            .fold(0.0, f64::max);
+        let error = |origin: DVec3, value: f64, g: DVec3, corners: &[usize]| -> f64 {
+            let misfit = corners
+                .iter()
+                .map(|&k| (value + g.dot(p[k] - origin) - f[k]).abs())
+                .fold(0.0, f64::max);
+            misfit + 64.0 * f64::EPSILON * (value.abs() + 2.0 * g.abs().max_element() * reach)
+        };
+        let mut near = error(p[0], f[0], gradient, &[0, 1, 2, 3]);
         if first_level < last_level {
             for (k, slots) in FACE_VERTICES.iter().enumerate() {
-                let mut face = slots.map(|s| ids[s]);
-                face.sort_unstable();
-                let fp = face.map(|v| points[v as usize]);
-                let fv = face.map(|v| values[v as usize]);
-                if let Some(g) = triangle_gradient(fp, fv) {
-                    face_fields[k] = Some(linear_field_affine(ctx.view, fp[0], fv[0], g));
+                let mut order = *slots;
+                order.sort_unstable_by_key(|&s| ids[s]);
+                let fp = order.map(|s| p[s]);
+                let fv = order.map(|s| f[s]);
+                match triangle_gradient(fp, fv) {
+                    Some(g) => {
+                        face_fields[k] = Some(linear_field_affine(ctx.view, fp[0], fv[0], g));
+                        near = near.max(error(fp[0], fv[0], g, &order));
+                    }
+                    None => near = f64::INFINITY,
                 }
             }
         }
+        // Both values are off by at most their own error: twice the larger one separates.
+        let near = 2.0 * near;
         let vertex_gradients = ctx
             .gradients
             .map(|gs| ids.map(|v| gs[v as usize]))
@@ -369,9 +400,30 @@ impl LayerCell {
         Self {
             face_fields,
             first_level,
+            last_level,
+            near: if near.is_finite() { near } else { f64::INFINITY },
             normals,
             gradient,
         }
+    }
+
+    /// The levels the cell's values straddle.
+    pub fn levels<'s>(&self, surfaces: &'s Surfaces) -> &'s [f64] {
+        &surfaces.levels()[self.first_level..self.last_level]
+    }
+
+    /// See [`LayerCell::near`]'s field doc.
+    pub fn near(&self) -> f64 {
+        self.near
+    }
+
+    /// Whether `f` is too close to one of the cell's levels to decide a crossing from the
+    /// cell's own field.
+    #[inline]
+    fn is_near(&self, ctx: &LayerContext<'_>, f: f64) -> bool {
+        self.levels(ctx.surfaces)
+            .iter()
+            .any(|&c| (f - c).abs() <= self.near)
     }
 
     /// The unit normal at `x` facing the viewer (`v` towards the eye).
@@ -516,89 +568,258 @@ fn scan_layers(
     buf: &mut TileBuffer,
     polygons: &[Option<Polygon>],
 ) -> u64 {
-    let planes = setup.planes();
-    let view = ctx.view;
-    let tile = scan.rect;
     let mut count = 0u64;
     for j in rect.y0..rect.y1 {
         let Some((x0, x1)) = setup.row_span(rect, j) else {
             continue;
         };
-        let jf = f64::from(j);
-        let row = (j - tile.y0) as usize * scan.tw;
         for i in x0..x1 {
-            let fi = f64::from(i);
-            // Coverage and the entry and exit planes, with raster.rs's arithmetic.
-            let edge_ok = planes.edge.iter().all(|a| {
-                let x = a.row(jf) + a.di * fi;
-                let tie = a.di < 0.0 || (a.di == 0.0 && a.dj < 0.0);
-                x < 0.0 || (x == 0.0 && tie)
-            });
-            if !edge_ok {
-                continue;
-            }
-            let (t_in, id_in, t_out, id_out) = if view.perspective {
-                let (mut w_in, mut id_in) = (f64::INFINITY, NO_PLANE);
-                for (a, &id) in planes.front.iter().zip(planes.front_id) {
-                    let w = a.row(jf) + a.di * fi;
-                    if w < w_in {
-                        (w_in, id_in) = (w, id);
-                    }
-                }
-                let (mut w_out, mut id_out) = (0.0f64, NO_PLANE);
-                for (a, &id) in planes.back.iter().zip(planes.back_id) {
-                    let w = a.row(jf) + a.di * fi;
-                    if w > w_out {
-                        (w_out, id_out) = (w, id);
-                    }
-                }
-                if !(w_in > w_out && w_out > 0.0) {
-                    continue;
-                }
-                (1.0 / w_in, id_in, 1.0 / w_out, id_out)
-            } else {
-                let (mut t_in, mut id_in) = (0.0f64, NO_PLANE);
-                for (a, &id) in planes.front.iter().zip(planes.front_id) {
-                    let t = a.row(jf) + a.di * fi;
-                    if t > t_in {
-                        (t_in, id_in) = (t, id);
-                    }
-                }
-                let (mut t_out, mut id_out) = (f64::INFINITY, NO_PLANE);
-                for (a, &id) in planes.back.iter().zip(planes.back_id) {
-                    let t = a.row(jf) + a.di * fi;
-                    if t < t_out {
-                        (t_out, id_out) = (t, id);
-                    }
-                }
-                if !(t_in < t_out && t_out < f64::INFINITY) {
-                    continue;
-                }
-                (t_in, id_in, t_out, id_out)
-            };
-            let p = row + (i - tile.x0) as usize;
-            if ctx.thr > 0.0 && !buf.is_live_with_run(p, ctx.thr) {
-                continue;
-            }
-            count += 1;
-            let k = if view.perspective { scan.k[p] } else { 1.0 };
-            let ray = RayAt::new(view, fi, jf, k);
-            let seg = fragment(
-                ctx,
-                cell,
-                setup,
-                polygons,
-                &ray,
-                (t_in, id_in),
-                (t_out, id_out),
-                (fi, jf),
-            );
-            buf.flush(p, ctx.kernels);
-            buf.add(p, &seg, ctx.mode);
-            buf.end_fragment(p, ctx.thr);
+            count += u64::from(pixel_exact(ctx, cell, setup, scan, buf, polygons, i, j));
         }
     }
     count
+}
+
+/// One pixel of a prepared cell, with coverage, entry and exit exactly as
+/// [`crate::raster::scan_cell`] decides them and `f` from the face values; `false` when the
+/// cell does not cover the pixel or the pixel is no longer live.
+#[allow(clippy::too_many_arguments)]
+fn pixel_exact(
+    ctx: &LayerContext<'_>,
+    cell: &LayerCell,
+    setup: &CellSetup,
+    scan: &TileScan,
+    buf: &mut TileBuffer,
+    polygons: &[Option<Polygon>],
+    i: u32,
+    j: u32,
+) -> bool {
+    let planes = setup.planes();
+    let view = ctx.view;
+    let (fi, jf) = (f64::from(i), f64::from(j));
+    let edge_ok = planes.edge.iter().all(|a| {
+        let x = a.row(jf) + a.di * fi;
+        let tie = a.di < 0.0 || (a.di == 0.0 && a.dj < 0.0);
+        x < 0.0 || (x == 0.0 && tie)
+    });
+    if !edge_ok {
+        return false;
+    }
+    let (t_in, id_in, t_out, id_out) = if view.perspective {
+        let (mut w_in, mut id_in) = (f64::INFINITY, NO_PLANE);
+        for (a, &id) in planes.front.iter().zip(planes.front_id) {
+            let w = a.row(jf) + a.di * fi;
+            if w < w_in {
+                (w_in, id_in) = (w, id);
+            }
+        }
+        let (mut w_out, mut id_out) = (0.0f64, NO_PLANE);
+        for (a, &id) in planes.back.iter().zip(planes.back_id) {
+            let w = a.row(jf) + a.di * fi;
+            if w > w_out {
+                (w_out, id_out) = (w, id);
+            }
+        }
+        if !(w_in > w_out && w_out > 0.0) {
+            return false;
+        }
+        (1.0 / w_in, id_in, 1.0 / w_out, id_out)
+    } else {
+        let (mut t_in, mut id_in) = (0.0f64, NO_PLANE);
+        for (a, &id) in planes.front.iter().zip(planes.front_id) {
+            let t = a.row(jf) + a.di * fi;
+            if t > t_in {
+                (t_in, id_in) = (t, id);
+            }
+        }
+        let (mut t_out, mut id_out) = (f64::INFINITY, NO_PLANE);
+        for (a, &id) in planes.back.iter().zip(planes.back_id) {
+            let t = a.row(jf) + a.di * fi;
+            if t < t_out {
+                (t_out, id_out) = (t, id);
+            }
+        }
+        if !(t_in < t_out && t_out < f64::INFINITY) {
+            return false;
+        }
+        (t_in, id_in, t_out, id_out)
+    };
+    let tile = scan.rect;
+    let p = (j - tile.y0) as usize * scan.tw + (i - tile.x0) as usize;
+    if ctx.thr > 0.0 && !buf.is_live_with_run(p, ctx.thr) {
+        return false;
+    }
+    let k = if view.perspective { scan.k[p] } else { 1.0 };
+    let ray = RayAt::new(view, fi, jf, k);
+    let f_in = f_at(cell, setup, &ray, view, id_in, t_in, (fi, jf));
+    let f_out = f_at(cell, setup, &ray, view, id_out, t_out, (fi, jf));
+    if let Some(layer) = cap_layer(ctx, &ray, id_in, f_in) {
+        // Opaque: nothing behind it shows.
+        buf.flush(p, ctx.kernels);
+        buf.add(p, &layer, ctx.mode);
+        buf.end_fragment(p, ctx.thr);
+        return true;
+    }
+    let (x_in, x_out) = (ray.at(t_in), ray.at(t_out));
+    composite_slices(
+        ctx,
+        cell,
+        polygons,
+        buf,
+        p,
+        ray.scale * (t_out - t_in),
+        (f_in, f_out),
+        |at, _| x_in + at * (x_out - x_in),
+        ray.to_eye,
+        cap_layer(ctx, &ray, id_out, f_out),
+    );
+    true
+}
+
+/// A fragment a fused kernel left to the caller ([`crate::runs::LaneExclusion`]): `f` at its
+/// ends comes from the cell's own field. Unless it is close enough to a contour value that
+/// only the face values can decide the crossing (then the pixel is redone exactly), it is
+/// sliced here, each crossing point found on the cell's plane `f = c`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn finish_fragment(
+    ctx: &LayerContext<'_>,
+    cell: &LayerCell,
+    setup: &CellSetup,
+    scan: &TileScan,
+    buf: &mut TileBuffer,
+    polygons: &[Option<Polygon>],
+    p: usize,
+    (length, f_in, f_out): (f64, f64, f64),
+) {
+    let tile = scan.rect;
+    let (i, j) = (tile.x0 + (p % scan.tw) as u32, tile.y0 + (p / scan.tw) as u32);
+    let Some((fe, g)) = setup.linear_field() else {
+        return;
+    };
+    if cell.is_near(ctx, f_in) || cell.is_near(ctx, f_out) {
+        pixel_exact(ctx, cell, setup, scan, buf, polygons, i, j);
+        return;
+    }
+    let view = ctx.view;
+    let (fi, jf) = (f64::from(i), f64::from(j));
+    let k = if view.perspective { scan.k[p] } else { 1.0 };
+    let ray = RayAt::new(view, fi, jf, k);
+    composite_slices(
+        ctx,
+        cell,
+        polygons,
+        buf,
+        p,
+        length,
+        (f_in, f_out),
+        |_, c| {
+            let t = if view.perspective {
+                (c - fe.c) / (g.row(jf) + g.di * fi)
+            } else {
+                (c - (fe.row(jf) + fe.di * fi)) / g.c
+            };
+            ray.at(t)
+        },
+        ray.to_eye,
+        None,
+    );
+}
+
+/// The cap layer where the ray meets capping clip plane `id` (else `None`).
+#[inline]
+fn cap_layer(ctx: &LayerContext<'_>, ray: &RayAt, id: u8, f: f64) -> Option<Segment> {
+    let k = id.checked_sub(CLIP_ID)? as usize;
+    let plane = ctx.surfaces.clips().get(k).filter(|c| c.cap)?;
+    let v = ray.to_eye;
+    let n = unit_or(plane.normal, DVec3::Z, v);
+    let n = if n.dot(v) < 0.0 { -n } else { n };
+    let color = cap_color(f, ctx.surfaces.cap_range());
+    Some(ctx.shader.layer(&cap_surface(color), n, v, 0.0))
+}
+
+/// Composites a segment of world length `length` with `f` from `f_in` to `f_out` into pixel
+/// `p`: its cloud pieces and contour layers in ray order (`point(at, c)` gives the crossing
+/// point of level `c` at fraction `at`), then `exit_cap`. Front to back each step goes into
+/// the pixel as it comes (grey-band pieces join the depth runs); back to front the steps are
+/// combined first and composited once.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn composite_slices(
+    ctx: &LayerContext<'_>,
+    cell: &LayerCell,
+    polygons: &[Option<Polygon>],
+    buf: &mut TileBuffer,
+    p: usize,
+    length: f64,
+    (f_in, f_out): (f64, f64),
+    point: impl Fn(f64, f64) -> DVec3,
+    to_eye: DVec3,
+    exit_cap: Option<Segment>,
+) {
+    let tf = ctx.tf;
+    let contours = ctx.surfaces.contours();
+    let front_to_back = ctx.mode == Compositing::FrontToBack;
+    let mut acc = Segment::EMPTY;
+    let mut put = |buf: &mut TileBuffer, seg: Segment| {
+        if front_to_back {
+            buf.flush(p, ctx.kernels);
+            buf.add(p, &seg, Compositing::FrontToBack);
+        } else {
+            acc = acc.then(seg);
+        }
+    };
+    for_each_slice(tf, ctx.surfaces.levels(), length, f_in, f_out, |s| match s {
+        Slice::Piece {
+            band,
+            length,
+            f_a,
+            f_b,
+        } => match &ctx.kernels[band] {
+            Some(k) if ctx.accumulate => {
+                buf.add_depth(p, band as u32, k.depth(length, f_a, f_b), ctx.kernels, ctx.thr);
+            }
+            Some(k) => put(
+                buf,
+                k.segment(
+                    expm1_nonpositive(-k.depth(length, f_a, f_b)),
+                    tf.mode(),
+                    f_a,
+                    f_b,
+                ),
+            ),
+            None => put(
+                buf,
+                integrate_band(
+                    &tf.bands()[band],
+                    tf.density_scale(),
+                    tf.mode(),
+                    length,
+                    f_a,
+                    f_b,
+                ),
+            ),
+        },
+        Slice::Crossing { contour, at } => {
+            let surface = &contours[contour];
+            let x = point(at, surface.value);
+            let n = cell.normal_at(x, to_eye);
+            let t = match surface.transparency {
+                Transparency::Opacity(a) => 1.0 - a,
+                Transparency::Glass(_) => contour
+                    .checked_sub(cell.first_level)
+                    .and_then(|k| polygons.get(k).copied().flatten())
+                    .map_or(1.0, |poly| poly.transmittance_at(x)),
+            };
+            put(buf, ctx.shader.layer(surface, n, to_eye, t));
+        }
+    });
+    if let Some(cap) = exit_cap {
+        put(buf, cap);
+    }
+    if !front_to_back {
+        buf.add(p, &acc, ctx.mode);
+    }
+    buf.end_fragment(p, ctx.thr);
 }
 
 /// A pixel's ray: `x(t) = origin + t·dir` (perspective: `dir` unnormalized, `t = τ`), the
@@ -648,9 +869,8 @@ fn f_at(
     view: &View,
     id: u8,
     t: f64,
-    ij: (f64, f64),
+    (fi, jf): (f64, f64),
 ) -> f64 {
-    let (fi, jf) = ij;
     let eval = |(fe, g): (Affine, Affine)| {
         if view.perspective {
             fe.c + t * (g.row(jf) + g.di * fi)
@@ -663,101 +883,8 @@ fn f_at(
     }
     match setup.linear_field() {
         Some(lin) => eval(lin),
-        None => setup.general_field().map_or(0.0, |fld| fld.eval(ray.at(t))),
+        None => setup
+            .general_field()
+            .map_or(0.0, |fld| fld.eval(ray.at(t))),
     }
-}
-
-/// The cell's contribution along one pixel's ray: cloud pieces and surface layers, front to
-/// back, as one segment.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn fragment(
-    ctx: &LayerContext<'_>,
-    cell: &LayerCell,
-    setup: &CellSetup,
-    polygons: &[Option<Polygon>],
-    ray: &RayAt,
-    (t_in, id_in): (f64, u8),
-    (t_out, id_out): (f64, u8),
-    ij: (f64, f64),
-) -> Segment {
-    let view = ctx.view;
-    let f_in = f_at(cell, setup, ray, view, id_in, t_in, ij);
-    let f_out = f_at(cell, setup, ray, view, id_out, t_out, ij);
-    let cap_range = ctx.surfaces.cap_range();
-    let cap = |id: u8, t: f64, f: f64| -> Option<Segment> {
-        let k = id.checked_sub(CLIP_ID)? as usize;
-        let plane = ctx.surfaces.clips().get(k).filter(|c| c.cap)?;
-        let v = ray.to_eye;
-        let n = unit_or(plane.normal, DVec3::Z, v);
-        let n = if n.dot(v) < 0.0 { -n } else { n };
-        let _ = t;
-        Some(
-            ctx.shader
-                .layer(&cap_surface(cap_color(f, cap_range)), n, v, 0.0),
-        )
-    };
-    if id_in != NO_PLANE {
-        if let Some(layer) = cap(id_in, t_in, f_in) {
-            return layer; // opaque: nothing behind it shows
-        }
-    }
-    let length = ray.scale * (t_out - t_in);
-    let (x_in, x_out) = (ray.at(t_in), ray.at(t_out));
-    let mut acc = Segment::EMPTY;
-    let tf = ctx.tf;
-    let contours = ctx.surfaces.contours();
-    for_each_slice(
-        tf,
-        ctx.surfaces.levels(),
-        length,
-        f_in,
-        f_out,
-        |s| match s {
-            Slice::Piece {
-                band,
-                length,
-                f_a,
-                f_b,
-            } => {
-                let seg = match &ctx.kernels[band] {
-                    Some(k) => k.segment(
-                        expm1_nonpositive(-k.depth(length, f_a, f_b)),
-                        tf.mode(),
-                        f_a,
-                        f_b,
-                    ),
-                    None => integrate_band(
-                        &tf.bands()[band],
-                        tf.density_scale(),
-                        tf.mode(),
-                        length,
-                        f_a,
-                        f_b,
-                    ),
-                };
-                acc = acc.then(seg);
-            }
-            Slice::Crossing { contour, at } => {
-                let surface = &contours[contour];
-                let x = x_in + at * (x_out - x_in);
-                let v = ray.to_eye;
-                let n = cell.normal_at(x, v);
-                let t = match surface.transparency {
-                    Transparency::Opacity(a) => 1.0 - a,
-                    Transparency::Glass(_) => contour
-                        .checked_sub(cell.first_level)
-                        .and_then(|k| polygons.get(k).copied().flatten())
-                        .map_or(1.0, |poly| poly.transmittance_at(x)),
-                };
-                acc = acc.then(ctx.shader.layer(surface, n, v, t));
-            }
-        },
-    );
-    if id_out != NO_PLANE {
-        if let Some(layer) = cap(id_out, t_out, f_out) {
-            acc = acc.then(layer);
-        }
-    }
-    acc
 }

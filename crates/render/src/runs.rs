@@ -194,9 +194,15 @@ impl BandCut {
 /// Appends the covered lanes of `g` to `rest` for the general path.
 #[inline(always)]
 fn hand_back(g: &TetGroup, rest: &mut Fragments, n_rest: &mut usize) {
+    hand_back_lanes(g, g.covered_bits, rest, n_rest);
+}
+
+/// Appends the lanes of `g` set in `bits` to `rest` for the general path.
+#[inline(always)]
+fn hand_back_lanes(g: &TetGroup, bits: u32, rest: &mut Fragments, n_rest: &mut usize) {
     let (len, f_in, f_out) = (g.len.to_array(), g.f_in.to_array(), g.f_out.to_array());
     for l in 0..LANES {
-        if g.covered_bits & (1 << l) != 0 {
+        if bits & (1 << l) != 0 {
             rest.pixel[*n_rest] = (g.base + l) as u32;
             rest.length[*n_rest] = len[l];
             rest.f_in[*n_rest] = f_in[l];
@@ -204,6 +210,50 @@ fn hand_back(g: &TetGroup, rest: &mut Fragments, n_rest: &mut usize) {
             *n_rest += 1;
         }
     }
+}
+
+/// Lanes a fused kernel must leave to its caller, on top of those it cannot do itself: for a
+/// cell holding contour surfaces, the lanes whose ray crosses a contour value or comes close
+/// enough to one that only the exact face values can tell ([`crate::layers`]). `NONE` for
+/// cells without surfaces.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LaneExclusion<'a> {
+    /// The contour values the cell's values straddle.
+    pub levels: &'a [f64],
+    /// Lanes whose `f` at either end is within this of a level are excluded.
+    pub near: f64,
+}
+
+impl LaneExclusion<'_> {
+    /// Excludes nothing.
+    pub const NONE: LaneExclusion<'static> = LaneExclusion {
+        levels: &[],
+        near: 0.0,
+    };
+
+    /// The excluded lanes of `g`, as bits.
+    #[inline(always)]
+    fn lanes(&self, g: &TetGroup) -> u32 {
+        if self.levels.is_empty() {
+            return 0;
+        }
+        let near = V::splat(self.near);
+        let mut ex = V::ZERO.simd_ne(V::ZERO);
+        for &c in self.levels {
+            let c = V::splat(c);
+            let cross = g.f_in.simd_lt(c) ^ g.f_out.simd_lt(c);
+            let close = (g.f_in - c).abs().simd_le(near) | (g.f_out - c).abs().simd_le(near);
+            ex |= cross | close;
+        }
+        ex.to_bitmask() & g.covered_bits
+    }
+}
+
+/// The lane mask with bit `l` of `bits` in lane `l`.
+#[inline(always)]
+fn mask_of(bits: u32) -> V {
+    let b = |l: u32| if bits & (1 << l) != 0 { 1.0 } else { 0.0 };
+    V::new([b(0), b(1), b(2), b(3)]).simd_ne(V::ZERO)
 }
 
 /// Adds the optical depth of tetrahedron `tet` (in band `band`, whose kernel is `kern`) to
@@ -223,6 +273,7 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
     band: u32,
     below_end: f64,
     runs: RunsMut<'_>,
+    exclude: LaneExclusion<'_>,
     rest: &mut Fragments,
 ) -> RunCounts {
     let RunsMut {
@@ -239,9 +290,15 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
     for_tet_groups::<PERSPECTIVE>(setup, tet, rect, scan, |g| {
         let c = BandCut::new(g, v_band_lo, v_band_hi, below_end);
         let same_band = same_band(&run_band[g.base..g.base + LANES], band);
-        if g.covered_bits & !(c.handled.to_bitmask() & same_band) != 0 {
+        let ex = exclude.lanes(g);
+        if g.covered_bits & !ex & !(c.handled.to_bitmask() & same_band) != 0 {
             hand_back(g, rest, &mut n_rest);
             return;
+        }
+        let mut covered = g.covered;
+        if ex != 0 {
+            hand_back_lanes(g, ex, rest, &mut n_rest);
+            covered &= !mask_of(ex);
         }
         let mut d = depth_of.depth(g.len, g.f_in, g.f_out);
         if (g.covered & c.cut).any() {
@@ -255,7 +312,7 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
             run_depth,
             run_limit,
             g.base,
-            g.covered,
+            covered,
             c.inside | c.cut,
             d,
             &mut counts,
@@ -282,6 +339,7 @@ pub(crate) fn scan_tet_direct<const PERSPECTIVE: bool>(
     mode: ColorMode,
     buf: &mut TileBuffer,
     thr: f64,
+    exclude: LaneExclusion<'_>,
     rest: &mut Fragments,
 ) -> u64 {
     let below_end = V::splat(below_end);
@@ -311,10 +369,15 @@ pub(crate) fn scan_tet_direct<const PERSPECTIVE: bool>(
     };
     for_tet_groups::<PERSPECTIVE>(setup, tet, rect, scan, |g| {
         let c = BandCut::new(g, v_band_lo, v_band_hi, below_end);
-        if g.covered_bits & !c.handled.to_bitmask() != 0 {
+        let ex = exclude.lanes(g);
+        if g.covered_bits & !ex & !c.handled.to_bitmask() != 0 {
             hand_back(g, rest, &mut n_rest);
             return;
         }
+        if ex != 0 {
+            hand_back_lanes(g, ex, rest, &mut n_rest);
+        }
+        let todo = g.covered_bits & !ex;
         // Inside the band: BandKernel::expm1_depths and BandKernel::segment.
         let em1_in = expm1_nonpositive_lanes(-depth_of.depth(g.len, g.f_in, g.f_out));
         let mut em1 = em1_in;
@@ -345,7 +408,7 @@ pub(crate) fn scan_tet_direct<const PERSPECTIVE: bool>(
         let (em1, k) = (em1.to_array(), k.to_array());
         let colour = colour.map(|v| v.to_array());
         for l in 0..LANES {
-            if g.covered_bits & (1 << l) == 0 {
+            if todo & (1 << l) == 0 {
                 continue;
             }
             let p = g.base + l;
