@@ -1,5 +1,7 @@
-//! Writing a tetrahedral mesh with one point-data scalar as VTK files that ParaView opens,
-//! and reading those files back.
+//! VTK files: writing a tetrahedral mesh with one point-data scalar for ParaView, and reading
+//! any legacy VTK or `.vtu` file tetcloud can use.
+//!
+//! # Writing
 //!
 //! * [`write_vtu`]: VTK XML `UnstructuredGrid` (`.vtu`), with every array stored as raw
 //!   little-endian binary in an `<AppendedData encoding="raw">` block (`header_type="UInt64"`;
@@ -19,11 +21,24 @@
 //! numbers) and write through [`atomic_write`](crate::atomic_write), so no partial file is
 //! left on any error.
 //!
-//! [`read_vtu`] and [`read_legacy_vtk`] read back the files these writers produce (and legacy
-//! ASCII files of the same shape written by other tools), for tests and round trips; they are
-//! not general VTK readers.
+//! # Reading
+//!
+//! The readers are written by hand for this crate: `vtkio` (0.7.0-rc2) was tried on this
+//! project's files and fails on them (it cannot read tetcloud's own `.vtu`, nor `ironProt.vtk`
+//! with its blank header lines, nor `post.vtk` with a `FIELD` block before `POINTS`), and no
+//! permissive NRRD crate is usable. The general readers behind
+//! [`load_any`](crate::load_any) are described in `read_legacy.rs` (legacy VTK: structured
+//! points, structured, rectilinear and unstructured grids, ASCII and binary) and `read_vtu.rs`
+//! (`.vtu`: ascii, base64 and raw appended arrays, zlib compression). Each is tested on the
+//! real files in `data/`.
+//!
+//! [`read_vtu`] and [`read_legacy_vtk`] are the general readers narrowed to tetrahedral
+//! meshes, returning a [`VtkTetGrid`] (what [`write_mesh`] writes reads back identically).
 
+mod cursor;
 mod legacy;
+pub mod read_legacy;
+pub mod read_vtu;
 #[cfg(test)]
 mod tests;
 mod xml;
@@ -32,8 +47,13 @@ use std::path::{Path, PathBuf};
 
 use tetcloud_geom::{DVec3, TetMesh};
 
-pub use legacy::{read_legacy_vtk, write_legacy_vtk};
-pub use xml::{read_vtu, write_vtu};
+pub use crate::error::ReadError;
+pub use legacy::write_legacy_vtk;
+pub use xml::write_vtu;
+
+use crate::dataset::{CellType, Dataset};
+use crate::error::{Ctx, Format, Location};
+use crate::load::{parse_as, LoadOptions};
 
 /// VTK's cell type number for a linear tetrahedron.
 pub const VTK_TETRA: u8 = 10;
@@ -145,31 +165,6 @@ pub enum WriteError {
     },
 }
 
-/// Why a VTK file could not be read back.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum ReadError {
-    /// The file could not be read.
-    #[error("could not read {}: {source}.", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The underlying error.
-        #[source]
-        source: std::io::Error,
-    },
-    /// The content is not what the reader understands.
-    #[error("{}:{line}: {message}.", path.display())]
-    Format {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line (for binary `.vtu` data: the line of the `<AppendedData>` tag).
-        line: u64,
-        /// What is wrong.
-        message: String,
-    },
-}
-
 /// A tetrahedral grid with one point scalar, as read back from a VTK file.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct VtkTetGrid {
@@ -181,6 +176,60 @@ pub struct VtkTetGrid {
     pub values: Vec<f64>,
     /// The scalar's name.
     pub value_name: String,
+}
+
+/// Reads a `.vtu` file of tetrahedra with its first scalar point data array (the general
+/// reader of [`load_any`](crate::load_any), narrowed to tetrahedral meshes).
+///
+/// # Errors
+///
+/// [`ReadError`] as [`load_any`](crate::load_any), or when the file holds cells other than
+/// tetrahedra.
+pub fn read_vtu(path: &Path) -> Result<VtkTetGrid, ReadError> {
+    read_tet_grid(path, Format::Vtu)
+}
+
+/// Reads a legacy VTK (ASCII or binary) unstructured grid of tetrahedra with its first scalar
+/// point data array (the general reader, narrowed to tetrahedral meshes).
+///
+/// # Errors
+///
+/// [`ReadError`] as [`load_any`](crate::load_any), or when the file holds another data set
+/// type or cells other than tetrahedra.
+pub fn read_legacy_vtk(path: &Path) -> Result<VtkTetGrid, ReadError> {
+    read_tet_grid(path, Format::LegacyVtk)
+}
+
+fn read_tet_grid(path: &Path, format: Format) -> Result<VtkTetGrid, ReadError> {
+    let ctx = Ctx::new(path, format);
+    let data = std::fs::read(path).map_err(|e| ctx.io(e))?;
+    let mesh = match parse_as(&data, path, format, &LoadOptions::default())? {
+        Dataset::Mesh(mesh) => mesh,
+        other => {
+            return Err(ctx.unexpected(
+                Location::File,
+                "an unstructured grid of tetrahedra",
+                other.describe(),
+            ))
+        }
+    };
+    if let Some(cell) = mesh.cell_types.iter().position(|&t| t != CellType::Tetra) {
+        return Err(ctx.unexpected(
+            Location::File,
+            "only tetrahedra (VTK_TETRA, type 10)",
+            format!("cell {cell} of type {}", mesh.cell_types[cell].name()),
+        ));
+    }
+    Ok(VtkTetGrid {
+        tets: mesh
+            .connectivity
+            .chunks_exact(4)
+            .map(|c| [c[0], c[1], c[2], c[3]])
+            .collect(),
+        points: mesh.points,
+        values: mesh.values,
+        value_name: mesh.value_name,
+    })
 }
 
 /// Writes `mesh` with `values` (one per point, named `value_name`) in the format given by

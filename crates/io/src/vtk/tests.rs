@@ -7,6 +7,7 @@ use proptest::test_runner::Config as ProptestConfig;
 use tetcloud_geom::{DVec3, TetMesh, NO_NEIGHBOR};
 
 use super::*;
+use crate::Location;
 
 fn unit_tet() -> TetMesh {
     TetMesh {
@@ -231,15 +232,22 @@ fn readers_reject_other_files_with_a_line() {
     )
     .expect("w");
     let e = read_legacy_vtk(&path).expect_err("polydata");
-    assert!(matches!(e, ReadError::Format { line: 4, .. }), "{e:?}");
+    assert!(
+        matches!(e, ReadError::Format { at: Location::Line(4), .. }),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("UNSTRUCTURED_GRID"), "{e}");
 
+    // A hexahedron is read by the general reader, but is not a tetrahedron.
     write_legacy_vtk(&path, &unit_tet(), &[0.0; 4], "f").expect("write");
     let text = std::fs::read_to_string(&path).expect("read");
     std::fs::write(&path, text.replace("\n10\n", "\n12\n")).expect("w");
     let e = read_legacy_vtk(&path).expect_err("hexahedron");
-    assert!(e.to_string().contains("cell type 12"), "{e}");
-    assert!(matches!(e, ReadError::Format { line: 13, .. }), "{e:?}");
+    assert!(e.to_string().contains("cell 0 is a VTK_HEXAHEDRON and needs 8 points, but it has 4"), "{e}");
+    assert!(
+        matches!(e, ReadError::Format { at: Location::Line(10), .. }),
+        "{e:?}"
+    );
 
     let vtu = dir.path().join("bad.vtu");
     std::fs::write(&vtu, "<VTKFile/>").expect("w");

@@ -1,11 +1,11 @@
-//! VTK XML unstructured grid (`.vtu`) with raw appended binary arrays.
+//! Writing VTK XML unstructured grids (`.vtu`) with raw appended binary arrays.
 
 use std::io::Write;
 use std::path::Path;
 
-use tetcloud_geom::{DVec3, TetMesh};
+use tetcloud_geom::TetMesh;
 
-use super::{io_error, validate, ReadError, VtkTetGrid, WriteError, VTK_TETRA};
+use super::{io_error, validate, WriteError, VTK_TETRA};
 use crate::atomic_write;
 
 /// Escapes text for an XML attribute value.
@@ -22,14 +22,6 @@ fn escape_attr(text: &str) -> String {
         }
     }
     out
-}
-
-fn unescape_attr(text: &str) -> String {
-    text.replace("&lt;", "<")
-        .replace("&gt;", ">")
-        .replace("&quot;", "\"")
-        .replace("&apos;", "'")
-        .replace("&amp;", "&")
 }
 
 /// Writes `mesh` with `values` as a VTK XML unstructured grid (see the [module doc](super)).
@@ -159,185 +151,4 @@ pub fn write_vtu(
         Ok(())
     })
     .map_err(io_error(path))
-}
-
-/// One `<DataArray …/>` of the header.
-struct ArrayInfo {
-    /// The enclosing element: `PointData`, `Points` or `Cells`.
-    section: &'static str,
-    name: String,
-    ty: String,
-    components: usize,
-    offset: usize,
-}
-
-/// The value of attribute `key` in the tag text `tag`.
-fn attr(tag: &str, key: &str) -> Option<String> {
-    let pattern = format!(" {key}=\"");
-    let start = tag.find(&pattern)? + pattern.len();
-    let len = tag[start..].find('"')?;
-    Some(unescape_attr(&tag[start..start + len]))
-}
-
-/// Reads a `.vtu` file as [`write_vtu`] writes it: one piece, raw appended `UInt64`-headed
-/// little-endian arrays, `Float64` points and scalar, `Int64` connectivity and offsets,
-/// `UInt8` types, all cells `VTK_TETRA`.
-///
-/// # Errors
-///
-/// [`ReadError`] when the file is not of that shape.
-pub fn read_vtu(path: &Path) -> Result<VtkTetGrid, ReadError> {
-    let bytes = std::fs::read(path).map_err(|source| ReadError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    let fail = |line: u64, message: String| ReadError::Format {
-        path: path.to_owned(),
-        line,
-        message,
-    };
-    let marker = b"<AppendedData encoding=\"raw\">";
-    let tag_at = bytes
-        .windows(marker.len())
-        .position(|w| w == marker)
-        .ok_or_else(|| fail(1, "no raw <AppendedData> block".to_owned()))?;
-    let header = std::str::from_utf8(&bytes[..tag_at])
-        .map_err(|_| fail(1, "the XML header is not UTF-8".to_owned()))?;
-    let tag_line = 1 + header.matches('\n').count() as u64;
-    let underscore = bytes[tag_at + marker.len()..]
-        .iter()
-        .position(|&b| b == b'_')
-        .ok_or_else(|| fail(tag_line, "no '_' starts the appended data".to_owned()))?;
-    let data = &bytes[tag_at + marker.len() + underscore + 1..];
-
-    if !header.contains("type=\"UnstructuredGrid\"")
-        || !header.contains("byte_order=\"LittleEndian\"")
-        || !header.contains("header_type=\"UInt64\"")
-    {
-        return Err(fail(
-            2,
-            "expected a little-endian UnstructuredGrid with header_type=\"UInt64\"".to_owned(),
-        ));
-    }
-    let piece_at = header
-        .find("<Piece ")
-        .ok_or_else(|| fail(1, "no <Piece> element".to_owned()))?;
-    let piece = &header[piece_at..piece_at + header[piece_at..].find('>').unwrap_or(0)];
-    let count = |key: &str| -> Result<usize, ReadError> {
-        attr(piece, key)
-            .and_then(|v| v.parse().ok())
-            .ok_or_else(|| fail(1, format!("the <Piece> has no valid {key}")))
-    };
-    let n = count("NumberOfPoints")?;
-    let m = count("NumberOfCells")?;
-
-    let mut arrays = Vec::new();
-    let mut rest = header;
-    let mut section = "";
-    let mut scalar_name = None;
-    while let Some(at) = rest.find('<') {
-        let end = rest[at..].find('>').map_or(rest.len(), |e| at + e + 1);
-        let tag = &rest[at..end];
-        if let Some(open) = ["PointData", "Points", "Cells"]
-            .into_iter()
-            .find(|s| tag.starts_with(&format!("<{s}")) && !tag.ends_with("/>"))
-        {
-            section = open;
-        } else if tag.starts_with("</") {
-            section = "";
-        } else if tag.starts_with("<DataArray") {
-            let info = ArrayInfo {
-                section,
-                name: attr(tag, "Name").unwrap_or_default(),
-                ty: attr(tag, "type").unwrap_or_default(),
-                components: attr(tag, "NumberOfComponents")
-                    .and_then(|c| c.parse().ok())
-                    .unwrap_or(1),
-                offset: attr(tag, "offset")
-                    .and_then(|c| c.parse().ok())
-                    .ok_or_else(|| fail(1, format!("a DataArray has no offset: {tag}")))?,
-            };
-            if section == "PointData" && scalar_name.is_none() {
-                scalar_name = Some(info.name.clone());
-            }
-            arrays.push(info);
-        }
-        rest = &rest[end..];
-    }
-    let find = |section: &str, name: &str, ty: &str, components: usize| {
-        let info = arrays
-            .iter()
-            .find(|a| a.section == section && a.name == name)
-            .ok_or_else(|| fail(1, format!("no DataArray named {name:?}")))?;
-        if info.ty != ty || info.components != components {
-            return Err(fail(
-                1,
-                format!(
-                    "DataArray {name:?} is {} x {}, expected {ty} x {components}",
-                    info.ty, info.components
-                ),
-            ));
-        }
-        let block = data
-            .get(info.offset..info.offset + 8)
-            .ok_or_else(|| fail(tag_line, format!("DataArray {name:?} lies past the end")))?;
-        let len = u64::from_le_bytes(block.try_into().unwrap_or_default()) as usize;
-        data.get(info.offset + 8..info.offset + 8 + len)
-            .ok_or_else(|| fail(tag_line, format!("DataArray {name:?} is cut short")))
-            .map(<[u8]>::to_vec)
-    };
-    let f64s = |raw: &[u8]| -> Vec<f64> {
-        raw.chunks_exact(8)
-            .map(|c| f64::from_le_bytes(c.try_into().unwrap_or_default()))
-            .collect()
-    };
-    let i64s = |raw: &[u8]| -> Vec<i64> {
-        raw.chunks_exact(8)
-            .map(|c| i64::from_le_bytes(c.try_into().unwrap_or_default()))
-            .collect()
-    };
-
-    let value_name = scalar_name.ok_or_else(|| fail(1, "no point-data array".to_owned()))?;
-    let values = f64s(&find("PointData", &value_name, "Float64", 1)?);
-    let coords = f64s(&find("Points", "Points", "Float64", 3)?);
-    let connectivity = i64s(&find("Cells", "connectivity", "Int64", 1)?);
-    let cell_offsets = i64s(&find("Cells", "offsets", "Int64", 1)?);
-    let types = find("Cells", "types", "UInt8", 1)?;
-    if values.len() != n || coords.len() != 3 * n {
-        return Err(fail(tag_line, format!("expected {n} points and values")));
-    }
-    if connectivity.len() != 4 * m || cell_offsets.len() != m || types.len() != m {
-        return Err(fail(tag_line, format!("expected {m} tetrahedra")));
-    }
-    if let Some(k) = types.iter().position(|&t| t != VTK_TETRA) {
-        return Err(fail(
-            tag_line,
-            format!("cell {k} has type {}, not VTK_TETRA", types[k]),
-        ));
-    }
-    if let Some(k) = (0..m).find(|&k| cell_offsets[k] != 4 * (k as i64 + 1)) {
-        return Err(fail(tag_line, format!("cell {k} does not have 4 vertices")));
-    }
-    let mut tets = Vec::with_capacity(m);
-    for (k, c) in connectivity.chunks_exact(4).enumerate() {
-        let mut tet = [0u32; 4];
-        for (slot, &v) in tet.iter_mut().zip(c) {
-            *slot = u32::try_from(v)
-                .ok()
-                .filter(|&v| (v as usize) < n)
-                .ok_or_else(|| {
-                    fail(tag_line, format!("cell {k} has vertex id {v} out of range"))
-                })?;
-        }
-        tets.push(tet);
-    }
-    Ok(VtkTetGrid {
-        points: coords
-            .chunks_exact(3)
-            .map(|c| DVec3::new(c[0], c[1], c[2]))
-            .collect(),
-        tets,
-        values,
-        value_name,
-    })
 }
