@@ -109,6 +109,7 @@ pub(crate) fn parse_nrrd(data: &[u8], path: &Path) -> Result<Dataset, ReadError>
         }
     };
     let layout = Layout {
+        header_path: path,
         encoding,
         endian,
         ty,
@@ -136,7 +137,9 @@ pub(crate) fn parse_nrrd(data: &[u8], path: &Path) -> Result<Dataset, ReadError>
 }
 
 /// How the samples are stored and placed.
-struct Layout {
+struct Layout<'a> {
+    /// The header's file (the data may be in another).
+    header_path: &'a Path,
     encoding: Encoding,
     endian: Endian,
     ty: SampleType,
@@ -159,9 +162,10 @@ fn finish(
     ctx: &Ctx<'_>,
     file: &[u8],
     start: usize,
-    layout: &Layout,
+    layout: &Layout<'_>,
 ) -> Result<Dataset, ReadError> {
     let &Layout {
+        header_path,
         encoding,
         endian,
         ty,
@@ -280,7 +284,7 @@ fn finish(
         sample_type: ty,
         value_location: ValueLocation::Points,
         flipped,
-        path: ctx.path.to_owned(),
+        path: header_path.to_owned(),
     }))
 }
 

@@ -171,6 +171,9 @@ fn parse_xml<'a>(
     let mut pieces: Vec<Piece> = Vec::new();
     let mut section = Section::Other;
     let mut open_array: Option<(Section, ArrayDesc)> = None;
+    // Elements open inside the open DataArray (VTK's `<InformationKey>`), whose text is not
+    // array data.
+    let mut nested = 0usize;
     loop {
         let pos = reader.buffer_position();
         let at = Location::Byte(pos);
@@ -182,7 +185,9 @@ fn parse_xml<'a>(
             )
         })?;
         match event {
-            Event::Start(ref e) | Event::Empty(ref e) => {
+            Event::Start(_) if open_array.is_some() => nested += 1,
+            Event::End(_) if nested > 0 => nested -= 1,
+            Event::Start(ref e) | Event::Empty(ref e) if open_array.is_none() => {
                 let empty = matches!(event, Event::Empty(_));
                 let name = e.local_name();
                 match name.as_ref() {
@@ -239,12 +244,12 @@ fn parse_xml<'a>(
                     _ => {}
                 }
             }
-            Event::Text(t) => {
+            Event::Text(t) if nested == 0 => {
                 if let Some((_, desc)) = &mut open_array {
                     append_text(&mut desc.storage, &t);
                 }
             }
-            Event::CData(t) => {
+            Event::CData(t) if nested == 0 => {
                 if let Some((_, desc)) = &mut open_array {
                     append_text(&mut desc.storage, &t);
                 }

@@ -233,7 +233,13 @@ fn readers_reject_other_files_with_a_line() {
     .expect("w");
     let e = read_legacy_vtk(&path).expect_err("polydata");
     assert!(
-        matches!(e, ReadError::Format { at: Location::Line(4), .. }),
+        matches!(
+            e,
+            ReadError::Format {
+                at: Location::Line(4),
+                ..
+            }
+        ),
         "{e:?}"
     );
     assert!(e.to_string().contains("UNSTRUCTURED_GRID"), "{e}");
@@ -243,9 +249,19 @@ fn readers_reject_other_files_with_a_line() {
     let text = std::fs::read_to_string(&path).expect("read");
     std::fs::write(&path, text.replace("\n10\n", "\n12\n")).expect("w");
     let e = read_legacy_vtk(&path).expect_err("hexahedron");
-    assert!(e.to_string().contains("cell 0 is a VTK_HEXAHEDRON and needs 8 points, but it has 4"), "{e}");
     assert!(
-        matches!(e, ReadError::Format { at: Location::Line(10), .. }),
+        e.to_string()
+            .contains("cell 0 is a VTK_HEXAHEDRON and needs 8 points, but it has 4"),
+        "{e}"
+    );
+    assert!(
+        matches!(
+            e,
+            ReadError::Format {
+                at: Location::Line(10),
+                ..
+            }
+        ),
         "{e:?}"
     );
 
