@@ -211,6 +211,25 @@ impl<'a> Reader<'a> {
                 } else {
                     Centering::Cell
                 };
+                if let Some(expected) = self.known_count(centering) {
+                    if n != expected {
+                        return Err(self.c.err(
+                            at,
+                            Problem::CountMismatch {
+                                what: format!(
+                                    "{upper} (the number of {})",
+                                    if centering == Centering::Point {
+                                        "points"
+                                    } else {
+                                        "cells"
+                                    }
+                                ),
+                                expected: expected as u64,
+                                found: n as u64,
+                            },
+                        ));
+                    }
+                }
                 self.section = Some((centering, n, at));
                 self.sections.push((centering, n, at));
             }
@@ -226,6 +245,21 @@ impl<'a> Reader<'a> {
             }
         }
         Ok(())
+    }
+
+    /// The number of points or cells the geometry read so far defines, if it does.
+    fn known_count(&self, centering: Centering) -> Option<usize> {
+        let g = &self.geometry;
+        match (self.kind, centering) {
+            (Kind::Unstructured, Centering::Point) => g.points.as_ref().map(|p| p.0.len()),
+            (Kind::Unstructured, Centering::Cell) => g
+                .types
+                .as_ref()
+                .map(|t| t.0.len())
+                .or_else(|| g.cells.as_ref().map(|c| c.0.len() - 1)),
+            (_, Centering::Point) => g.dims.map(|(d, _)| d.iter().product()),
+            (_, Centering::Cell) => g.dims.map(|(d, _)| structured_cell_count(d)),
+        }
     }
 
     fn expected_keywords(&self) -> &'static str {

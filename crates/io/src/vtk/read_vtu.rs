@@ -458,7 +458,7 @@ impl<'a> Doc<'a> {
                     return Err(self.err(
                         at,
                         Problem::Truncated {
-                            what: format!("{what} at appended offset {offset}"),
+                            what: format!("the appended data before {what} (its offset)"),
                             needed: *offset,
                             available: app.data.len() as u64,
                         },
