@@ -188,7 +188,7 @@ fn finish(
             }
         }
     }
-    let needed = (count as u64) * ty.size() as u64;
+    let needed = (count as u64).saturating_mul(ty.size() as u64);
     let what = format!(
         "the data ({} × {} × {} samples of {})",
         dims[0],
@@ -201,7 +201,7 @@ fn finish(
         Encoding::Raw | Encoding::Gzip => {
             let decoded;
             let (bytes, base) = if encoding == Encoding::Gzip {
-                let mut out = Vec::with_capacity(needed.min(1 << 30) as usize);
+                let mut out = Vec::with_capacity(needed.min(8 * file.len() as u64) as usize);
                 flate2::read::MultiGzDecoder::new(&file[start..])
                     .read_to_end(&mut out)
                     .map_err(|e| {
@@ -295,7 +295,7 @@ fn ascii_values(
     count: usize,
     ty: SampleType,
 ) -> Result<Vec<f64>, ReadError> {
-    let mut values = Vec::with_capacity(count);
+    let mut values = Vec::with_capacity(count.min(text.len() / 2 + 1));
     let mut pos = 0;
     for token in text.split(|b| b.is_ascii_whitespace() || *b == b',') {
         let at = offset + pos;

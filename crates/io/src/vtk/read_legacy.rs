@@ -173,7 +173,7 @@ impl<'a> Reader<'a> {
                 let n = self.c.count("the number of points")?;
                 let ty = self.number_type()?;
                 let coords = self
-                    .values(ty, 3 * n as u64, true, "POINTS")?
+                    .values(ty, (n as u64).saturating_mul(3), true, "POINTS")?
                     .unwrap_or_default();
                 let points = to_points(&coords);
                 check_points(&self.c.ctx, at, &points)?;
@@ -315,6 +315,13 @@ impl<'a> Reader<'a> {
         })
     }
 
+    /// A capacity for `count` ASCII numbers: no more than the tokens the rest of the file can
+    /// hold, so a corrupt count cannot allocate more than the file's size.
+    fn capacity(&self, count: u64) -> usize {
+        let left = (self.c.data.len() - self.c.pos) / 2 + 1;
+        usize::try_from(count).map_or(left, |c| c.min(left))
+    }
+
     /// `count` numbers of type `ty`, as `f64` when `decode`, skipped otherwise.
     fn values(
         &mut self,
@@ -331,7 +338,7 @@ impl<'a> Reader<'a> {
             )?;
             return Ok(decode.then(|| to_f64(bytes, ty, Endian::Big)));
         }
-        let mut out = Vec::with_capacity(if decode { count as usize } else { 0 });
+        let mut out = Vec::with_capacity(if decode { self.capacity(count) } else { 0 });
         for _ in 0..count {
             let (t, at) = self.c.token(what)?;
             let v = parse_sample(t, ty).ok_or_else(|| {
@@ -362,7 +369,7 @@ impl<'a> Reader<'a> {
                 )
             });
         }
-        let mut out = Vec::with_capacity(count.min(1 << 24) as usize);
+        let mut out = Vec::with_capacity(self.capacity(count));
         for _ in 0..count {
             let (t, at) = self.c.token(what)?;
             out.push(t.parse().map_err(|_| {
@@ -419,13 +426,13 @@ impl<'a> Reader<'a> {
             return Ok(());
         }
         let list = self.ints(SampleType::I32, size as u64, "CELLS")?;
-        let mut offsets = Vec::with_capacity(n + 1);
-        let mut conn = Vec::with_capacity(size.saturating_sub(n));
+        let mut offsets = Vec::with_capacity(n.min(list.len()) + 1);
+        let mut conn = Vec::with_capacity(list.len());
         offsets.push(0);
         let mut k = 0usize;
         for cell in 0..n {
             let count = list.get(k).copied().and_then(|c| usize::try_from(c).ok());
-            let Some(count) = count.filter(|&c| k + 1 + c <= list.len()) else {
+            let Some(count) = count.filter(|&c| c < list.len() - k) else {
                 return Err(self.c.err(
                     at,
                     Problem::CountMismatch {
@@ -433,7 +440,7 @@ impl<'a> Reader<'a> {
                             "the size of the cell list (CELLS {n} {size}) up to cell {cell}"
                         ),
                         expected: size as u64,
-                        found: (k + 1 + count.unwrap_or(0)) as u64,
+                        found: (k as u64 + 1).saturating_add(count.unwrap_or(0) as u64),
                     },
                 ));
             };
@@ -524,7 +531,7 @@ impl<'a> Reader<'a> {
                 }
                 let decode = selector.wants(name, components, centering);
                 let what = format!("the scalars {name:?}");
-                let values = self.values(ty, n * components as u64, decode, &what)?;
+                let values = self.values(ty, n.saturating_mul(components as u64), decode, &what)?;
                 if let Some(values) = values {
                     selector.offer(Picked {
                         name: name.to_owned(),
@@ -544,14 +551,14 @@ impl<'a> Reader<'a> {
                     _ => 3,
                 };
                 selector.wants(name, components as usize, centering);
-                self.values(ty, n * components, false, keyword)?;
+                self.values(ty, n.saturating_mul(components), false, keyword)?;
             }
             "TEXTURE_COORDINATES" => {
                 let (name, _) = self.c.token("the array's name")?;
                 let dim = self.c.count("the texture dimension")?;
                 let ty = self.number_type()?;
                 selector.wants(name, dim, centering);
-                self.values(ty, n * dim as u64, false, keyword)?;
+                self.values(ty, n.saturating_mul(dim as u64), false, keyword)?;
             }
             "COLOR_SCALARS" => {
                 let (name, _) = self.c.token("the array's name")?;
@@ -562,7 +569,7 @@ impl<'a> Reader<'a> {
                 } else {
                     SampleType::F32
                 };
-                self.values(ty, n * k as u64, false, keyword)?;
+                self.values(ty, n.saturating_mul(k as u64), false, keyword)?;
             }
             "LOOKUP_TABLE" => {
                 let _name = self.c.token("the lookup table's name")?;
@@ -572,7 +579,7 @@ impl<'a> Reader<'a> {
                 } else {
                     SampleType::F32
                 };
-                self.values(ty, 4 * size as u64, false, keyword)?;
+                self.values(ty, (size as u64).saturating_mul(4), false, keyword)?;
             }
             "GLOBAL_IDS" | "PEDIGREE_IDS" => {
                 let _name = self.c.token("the array's name")?;

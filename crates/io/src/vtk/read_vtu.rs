@@ -632,7 +632,7 @@ impl<'a> Doc<'a> {
     }
 
     fn check_len(&self, desc: &ArrayDesc, bytes: usize, count: usize) -> Result<(), ReadError> {
-        let needed = count as u64 * desc.ty.size() as u64;
+        let needed = (count as u64).saturating_mul(desc.ty.size() as u64);
         if bytes as u64 != needed {
             return Err(self.err(
                 desc.at,
@@ -719,7 +719,7 @@ impl<'a> Doc<'a> {
                         desc.components.to_string(),
                     ));
                 }
-                let p = to_points(&self.numbers(desc, 3 * piece.points)?);
+                let p = to_points(&self.numbers(desc, piece.points.saturating_mul(3))?);
                 check_points(ctx, desc.at, &p)?;
                 points.extend(p);
             }
@@ -756,7 +756,7 @@ impl<'a> Doc<'a> {
                 conn.extend(
                     piece_conn
                         .iter()
-                        .map(|&i| if i >= 0 { i + base } else { i }),
+                        .map(|&i| if i >= 0 { i.saturating_add(base) } else { i }),
                 );
                 types.extend(c);
             }
