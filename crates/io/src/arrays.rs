@@ -147,7 +147,7 @@ where
             },
         ));
     }
-    if let Some(index) = picked.values.iter().position(|v| !v.is_finite()) {
+    if let Some(index) = first_non_finite(picked.sample_type, &picked.values) {
         return Err(ctx.err(
             picked.at,
             Problem::NonFinite {
@@ -183,6 +183,15 @@ where
             Ok((sum, ValueLocation::CellsAveraged))
         }
     }
+}
+
+/// The index of the first NaN or infinity: none for integer samples; for floats, a branchless
+/// pass (it vectorizes) before looking for the position.
+pub(crate) fn first_non_finite(ty: SampleType, values: &[f64]) -> Option<usize> {
+    if ty.is_integer() || values.iter().fold(true, |ok, v| ok & v.is_finite()) {
+        return None;
+    }
+    values.iter().position(|v| !v.is_finite())
 }
 
 /// The cells of a structured grid of `dims` points as point lists, VTK's way: along an axis

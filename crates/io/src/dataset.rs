@@ -7,7 +7,7 @@
 //!   fastest.
 //! * [`UnstructuredMesh`]: points and cells in flat arrays (connectivity, offsets, types), the
 //!   layout of VTK's own `vtkCellArray`.
-//! * [`PointCloud`](crate::PointCloud): scattered samples from a CSV file.
+//! * [`PointCloud`]: scattered samples from a CSV file.
 //!
 //! Values are always one `f64` per point. Where a file stores the chosen array as cell data,
 //! it is converted to point data: each point gets the plain (unweighted) mean of the values of

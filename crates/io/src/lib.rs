@@ -25,8 +25,8 @@ mod binary;
 pub mod csv;
 pub mod dataset;
 mod error;
-mod grid_csv;
-mod load;
+pub mod grid_csv;
+pub mod load;
 pub mod nrrd;
 pub mod vtk;
 

@@ -192,8 +192,8 @@ pub fn parse_as(
 ) -> Result<Dataset, ReadError> {
     let value = options.value.as_deref();
     match format {
-        Format::LegacyVtk => crate::vtk::read_legacy::parse_legacy(data, path, value),
-        Format::Vtu => crate::vtk::read_vtu::parse_vtu(data, path, value),
+        Format::LegacyVtk => crate::vtk::legacy_reader::parse_legacy(data, path, value),
+        Format::Vtu => crate::vtk::vtu_reader::parse_vtu(data, path, value),
         Format::Nrrd => crate::nrrd::parse_nrrd(data, path),
         Format::Csv => {
             let mut csv = options.csv.clone();

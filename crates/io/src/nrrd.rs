@@ -25,7 +25,7 @@ use std::path::Path;
 
 use tetcloud_geom::DVec3;
 
-use crate::arrays::{check_dims, normalize_lattice};
+use crate::arrays::{check_dims, first_non_finite, normalize_lattice};
 use crate::binary::{parse_sample, to_f64, Endian};
 use crate::dataset::{Dataset, Lattice, SampleType, ValueLocation};
 use crate::error::{Ctx, Format, Location, Problem, ReadError};
@@ -263,7 +263,7 @@ fn finish(
             to_f64(&bytes[skip..skip + needed as usize], ty, endian)
         }
     };
-    if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+    if let Some(index) = first_non_finite(ty, &values) {
         return Err(ctx.err(
             Location::Byte(start as u64),
             Problem::NonFinite {

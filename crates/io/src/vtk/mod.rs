@@ -27,8 +27,8 @@
 //! project's files and fails on them (it cannot read tetcloud's own `.vtu`, nor `ironProt.vtk`
 //! with its blank header lines, nor `post.vtk` with a `FIELD` block before `POINTS`), and no
 //! permissive NRRD crate is usable. The general readers behind
-//! [`load_any`](crate::load_any) are described in `read_legacy.rs` (legacy VTK: structured
-//! points, structured, rectilinear and unstructured grids, ASCII and binary) and `read_vtu.rs`
+//! [`load_any`](crate::load_any) are described in [`legacy_reader`] (legacy VTK: structured
+//! points, structured, rectilinear and unstructured grids, ASCII and binary) and [`vtu_reader`]
 //! (`.vtu`: ascii, base64 and raw appended arrays, zlib compression). Each is tested on the
 //! real files in `data/`.
 //!
@@ -37,10 +37,10 @@
 
 mod cursor;
 mod legacy;
-pub mod read_legacy;
-pub mod read_vtu;
+pub mod legacy_reader;
 #[cfg(test)]
 mod tests;
+pub mod vtu_reader;
 mod xml;
 
 use std::path::{Path, PathBuf};
