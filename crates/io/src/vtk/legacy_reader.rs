@@ -147,57 +147,11 @@ impl<'a> Reader<'a> {
         selector: &mut Selector<'_>,
     ) -> Result<(), ReadError> {
         let upper = keyword.to_ascii_uppercase();
+        if self.geometry_keyword(&upper, at)? {
+            return Ok(());
+        }
         let geometry_ok = |kinds: &[Kind]| kinds.contains(&self.kind);
         match upper.as_str() {
-            "DIMENSIONS"
-                if geometry_ok(&[
-                    Kind::StructuredPoints,
-                    Kind::StructuredGrid,
-                    Kind::Rectilinear,
-                ]) =>
-            {
-                let mut d = [0u64; 3];
-                for (k, v) in d.iter_mut().enumerate() {
-                    *v = self.c.number(["nx", "ny", "nz"][k])?;
-                }
-                let dims = check_dims(&self.c.ctx, at, d, "DIMENSIONS")?;
-                self.geometry.dims = Some((dims, at));
-            }
-            "ORIGIN" if geometry_ok(&[Kind::StructuredPoints]) => {
-                self.geometry.origin = Some(self.vec3("an origin coordinate")?);
-            }
-            "SPACING" | "ASPECT_RATIO" if geometry_ok(&[Kind::StructuredPoints]) => {
-                self.geometry.spacing = Some(self.vec3("a spacing")?);
-            }
-            "POINTS" if geometry_ok(&[Kind::StructuredGrid, Kind::Unstructured]) => {
-                let n = self.c.count("the number of points")?;
-                let ty = self.number_type()?;
-                let coords = self
-                    .values(ty, (n as u64).saturating_mul(3), true, "POINTS")?
-                    .unwrap_or_default();
-                let points = to_points(&coords);
-                check_points(&self.c.ctx, at, &points)?;
-                self.geometry.points = Some((points, at));
-            }
-            "X_COORDINATES" | "Y_COORDINATES" | "Z_COORDINATES"
-                if geometry_ok(&[Kind::Rectilinear]) =>
-            {
-                let axis = usize::from(upper.as_bytes()[0] - b'X');
-                let n = self.c.count("the number of coordinates")?;
-                let ty = self.number_type()?;
-                let v = self.values(ty, n as u64, true, &upper)?.unwrap_or_default();
-                if let Some(index) = v.iter().position(|x| !x.is_finite()) {
-                    return Err(self.c.err(
-                        at,
-                        Problem::NonFinite {
-                            what: "coordinate",
-                            index,
-                            text: v[index].to_string(),
-                        },
-                    ));
-                }
-                self.geometry.coords[axis] = Some(v);
-            }
             "CELLS" if geometry_ok(&[Kind::Unstructured]) => self.cells(at)?,
             "CELL_TYPES" if geometry_ok(&[Kind::Unstructured]) => {
                 let n = self.c.count("the number of cell types")?;
@@ -245,6 +199,65 @@ impl<'a> Reader<'a> {
             }
         }
         Ok(())
+    }
+
+    /// `DIMENSIONS`, `ORIGIN`, `SPACING` / `ASPECT_RATIO`, `POINTS` and `*_COORDINATES`, where
+    /// the data set type has them; `false` for any other keyword.
+    fn geometry_keyword(&mut self, upper: &str, at: Location) -> Result<bool, ReadError> {
+        let geometry_ok = |kinds: &[Kind]| kinds.contains(&self.kind);
+        match upper {
+            "DIMENSIONS"
+                if geometry_ok(&[
+                    Kind::StructuredPoints,
+                    Kind::StructuredGrid,
+                    Kind::Rectilinear,
+                ]) =>
+            {
+                let mut d = [0u64; 3];
+                for (k, v) in d.iter_mut().enumerate() {
+                    *v = self.c.number(["nx", "ny", "nz"][k])?;
+                }
+                let dims = check_dims(&self.c.ctx, at, d, "DIMENSIONS")?;
+                self.geometry.dims = Some((dims, at));
+            }
+            "ORIGIN" if geometry_ok(&[Kind::StructuredPoints]) => {
+                self.geometry.origin = Some(self.vec3("an origin coordinate")?);
+            }
+            "SPACING" | "ASPECT_RATIO" if geometry_ok(&[Kind::StructuredPoints]) => {
+                self.geometry.spacing = Some(self.vec3("a spacing")?);
+            }
+            "POINTS" if geometry_ok(&[Kind::StructuredGrid, Kind::Unstructured]) => {
+                let n = self.c.count("the number of points")?;
+                let ty = self.number_type()?;
+                let coords = self
+                    .values(ty, (n as u64).saturating_mul(3), true, "POINTS")?
+                    .unwrap_or_default();
+                let points = to_points(&coords);
+                check_points(&self.c.ctx, at, &points)?;
+                self.geometry.points = Some((points, at));
+            }
+            "X_COORDINATES" | "Y_COORDINATES" | "Z_COORDINATES"
+                if geometry_ok(&[Kind::Rectilinear]) =>
+            {
+                let axis = usize::from(upper.as_bytes()[0] - b'X');
+                let n = self.c.count("the number of coordinates")?;
+                let ty = self.number_type()?;
+                let v = self.values(ty, n as u64, true, upper)?.unwrap_or_default();
+                if let Some(index) = v.iter().position(|x| !x.is_finite()) {
+                    return Err(self.c.err(
+                        at,
+                        Problem::NonFinite {
+                            what: "coordinate",
+                            index,
+                            text: v[index].to_string(),
+                        },
+                    ));
+                }
+                self.geometry.coords[axis] = Some(v);
+            }
+            _ => return Ok(false),
+        }
+        Ok(true)
     }
 
     /// The number of points or cells the geometry read so far defines, if it does.
@@ -601,27 +614,26 @@ impl<'a> Reader<'a> {
     /// Builds the data set once the whole file is read.
     fn finish(self, picked: Picked) -> Result<Dataset, ReadError> {
         let ctx = self.c.ctx;
-        let path = ctx.path.to_owned();
         let g = self.geometry;
-        let need = |what: &str| {
-            ctx.unexpected(
-                Location::File,
-                format!("a {what} section"),
-                "the end of the file",
-            )
-        };
-        let name = picked.name.clone();
-        let sample_type = picked.sample_type;
         let (num_points, num_cells) = match self.kind {
             Kind::StructuredPoints | Kind::StructuredGrid | Kind::Rectilinear => {
-                let (dims, _) = g.dims.ok_or_else(|| need("DIMENSIONS"))?;
+                let (dims, _) = g.dims.ok_or_else(|| need(&ctx, "DIMENSIONS"))?;
                 (dims.iter().product::<usize>(), structured_cell_count(dims))
             }
             Kind::Unstructured => (
-                g.points.as_ref().ok_or_else(|| need("POINTS"))?.0.len(),
-                g.types.as_ref().ok_or_else(|| need("CELL_TYPES"))?.0.len(),
+                g.points
+                    .as_ref()
+                    .ok_or_else(|| need(&ctx, "POINTS"))?
+                    .0
+                    .len(),
+                g.types
+                    .as_ref()
+                    .ok_or_else(|| need(&ctx, "CELL_TYPES"))?
+                    .0
+                    .len(),
             ),
         };
+        // Sections declared before the geometry that defines their count.
         for &(centering, n, at) in &self.sections {
             let (expected, what) = match centering {
                 Centering::Point => (num_points, "POINT_DATA (the number of points)"),
@@ -639,103 +651,127 @@ impl<'a> Reader<'a> {
             }
         }
         match self.kind {
-            Kind::StructuredPoints => {
-                let (dims, at) = g.dims.ok_or_else(|| need("DIMENSIONS"))?;
-                let (mut values, value_location) =
-                    point_values(&ctx, picked, num_points, num_cells, || {
-                        structured_cells(dims)
-                    })?;
-                let (origin, spacing, flipped) = normalize_lattice(
-                    &ctx,
-                    at,
-                    dims,
-                    g.origin.unwrap_or(DVec3::ZERO),
-                    g.spacing.unwrap_or(DVec3::ONE),
-                    &mut values,
-                )?;
-                Ok(Dataset::Lattice(Lattice {
-                    dims,
-                    origin,
-                    spacing,
-                    values,
-                    value_name: name,
-                    sample_type,
-                    value_location,
-                    flipped,
-                    path,
-                }))
-            }
+            Kind::StructuredPoints => finish_lattice(&ctx, g, picked),
             Kind::StructuredGrid | Kind::Rectilinear => {
-                let (dims, at) = g.dims.ok_or_else(|| need("DIMENSIONS"))?;
-                let points = if self.kind == Kind::StructuredGrid {
-                    let (points, at) = g.points.ok_or_else(|| need("POINTS"))?;
-                    if points.len() != num_points {
-                        return Err(ctx.err(
-                            at,
-                            Problem::CountMismatch {
-                                what: "POINTS (the product of DIMENSIONS)".to_owned(),
-                                expected: num_points as u64,
-                                found: points.len() as u64,
-                            },
-                        ));
-                    }
-                    points
-                } else {
-                    rectilinear_points(&ctx, at, dims, g.coords)?
-                };
-                let (values, value_location) =
-                    point_values(&ctx, picked, num_points, num_cells, || {
-                        structured_cells(dims)
-                    })?;
-                Ok(Dataset::Curvilinear(CurvilinearGrid {
-                    dims,
-                    points,
-                    values,
-                    value_name: name,
-                    sample_type,
-                    value_location,
-                    path,
-                }))
+                finish_structured(&ctx, self.kind, g, picked)
             }
-            Kind::Unstructured => {
-                let (points, _) = g.points.ok_or_else(|| need("POINTS"))?;
-                let (offsets, conn, at) = g.cells.ok_or_else(|| need("CELLS"))?;
-                let (types, types_at) = g.types.ok_or_else(|| need("CELL_TYPES"))?;
-                if types.len() != offsets.len() - 1 {
-                    return Err(ctx.err(
-                        types_at,
-                        Problem::CountMismatch {
-                            what: "CELL_TYPES (the number of cells in CELLS)".to_owned(),
-                            expected: (offsets.len() - 1) as u64,
-                            found: types.len() as u64,
-                        },
-                    ));
-                }
-                let (connectivity, cell_types) =
-                    check_cells(&ctx, at, points.len(), &conn, &offsets, &types)?;
-                let (values, value_location) =
-                    point_values(&ctx, picked, points.len(), num_cells, || {
-                        offsets.windows(2).map(|w| {
-                            connectivity[w[0]..w[1]]
-                                .iter()
-                                .map(|&p| p as usize)
-                                .collect()
-                        })
-                    })?;
-                Ok(Dataset::Mesh(UnstructuredMesh {
-                    points,
-                    connectivity,
-                    offsets,
-                    cell_types,
-                    values,
-                    value_name: name,
-                    sample_type,
-                    value_location,
-                    path,
-                }))
-            }
+            Kind::Unstructured => finish_unstructured(&ctx, g, picked),
         }
     }
+}
+
+fn need(ctx: &Ctx<'_>, what: &str) -> ReadError {
+    ctx.unexpected(
+        Location::File,
+        format!("a {what} section"),
+        "the end of the file",
+    )
+}
+
+fn finish_lattice(ctx: &Ctx<'_>, g: Geometry, picked: Picked) -> Result<Dataset, ReadError> {
+    let (dims, at) = g.dims.ok_or_else(|| need(ctx, "DIMENSIONS"))?;
+    let (name, sample_type) = (picked.name.clone(), picked.sample_type);
+    let num_points = dims.iter().product();
+    let (mut values, value_location) =
+        point_values(ctx, picked, num_points, structured_cell_count(dims), || {
+            structured_cells(dims)
+        })?;
+    let (origin, spacing, flipped) = normalize_lattice(
+        ctx,
+        at,
+        dims,
+        g.origin.unwrap_or(DVec3::ZERO),
+        g.spacing.unwrap_or(DVec3::ONE),
+        &mut values,
+    )?;
+    Ok(Dataset::Lattice(Lattice {
+        dims,
+        origin,
+        spacing,
+        values,
+        value_name: name,
+        sample_type,
+        value_location,
+        flipped,
+        path: ctx.path.to_owned(),
+    }))
+}
+
+fn finish_structured(
+    ctx: &Ctx<'_>,
+    kind: Kind,
+    g: Geometry,
+    picked: Picked,
+) -> Result<Dataset, ReadError> {
+    let (dims, at) = g.dims.ok_or_else(|| need(ctx, "DIMENSIONS"))?;
+    let num_points = dims.iter().product();
+    let points = if kind == Kind::StructuredGrid {
+        let (points, at) = g.points.ok_or_else(|| need(ctx, "POINTS"))?;
+        if points.len() != num_points {
+            return Err(ctx.err(
+                at,
+                Problem::CountMismatch {
+                    what: "POINTS (the product of DIMENSIONS)".to_owned(),
+                    expected: num_points as u64,
+                    found: points.len() as u64,
+                },
+            ));
+        }
+        points
+    } else {
+        rectilinear_points(ctx, at, dims, g.coords)?
+    };
+    let (name, sample_type) = (picked.name.clone(), picked.sample_type);
+    let (values, value_location) =
+        point_values(ctx, picked, num_points, structured_cell_count(dims), || {
+            structured_cells(dims)
+        })?;
+    Ok(Dataset::Curvilinear(CurvilinearGrid {
+        dims,
+        points,
+        values,
+        value_name: name,
+        sample_type,
+        value_location,
+        path: ctx.path.to_owned(),
+    }))
+}
+
+fn finish_unstructured(ctx: &Ctx<'_>, g: Geometry, picked: Picked) -> Result<Dataset, ReadError> {
+    let (points, _) = g.points.ok_or_else(|| need(ctx, "POINTS"))?;
+    let (offsets, conn, at) = g.cells.ok_or_else(|| need(ctx, "CELLS"))?;
+    let (types, types_at) = g.types.ok_or_else(|| need(ctx, "CELL_TYPES"))?;
+    if types.len() != offsets.len() - 1 {
+        return Err(ctx.err(
+            types_at,
+            Problem::CountMismatch {
+                what: "CELL_TYPES (the number of cells in CELLS)".to_owned(),
+                expected: (offsets.len() - 1) as u64,
+                found: types.len() as u64,
+            },
+        ));
+    }
+    let (connectivity, cell_types) = check_cells(ctx, at, points.len(), &conn, &offsets, &types)?;
+    let (name, sample_type) = (picked.name.clone(), picked.sample_type);
+    let (values, value_location) = point_values(ctx, picked, points.len(), types.len(), || {
+        offsets.windows(2).map(|w| {
+            connectivity[w[0]..w[1]]
+                .iter()
+                .map(|&p| p as usize)
+                .collect()
+        })
+    })?;
+    Ok(Dataset::Mesh(UnstructuredMesh {
+        points,
+        connectivity,
+        offsets,
+        cell_types,
+        values,
+        value_name: name,
+        sample_type,
+        value_location,
+        path: ctx.path.to_owned(),
+    }))
 }
 
 /// The points of a rectilinear grid from its three coordinate lists.

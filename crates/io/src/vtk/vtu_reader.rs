@@ -212,32 +212,8 @@ fn parse_xml<'a>(
                         }
                     }
                     b"AppendedData" => {
-                        let encoding = attr(ctx, e, "encoding", at)?.unwrap_or_default();
-                        let base64 = match encoding.as_str() {
-                            "raw" => false,
-                            "base64" => true,
-                            other => {
-                                return Err(ctx.unexpected(
-                                    at,
-                                    "AppendedData encoding=\"raw\" or \"base64\"",
-                                    format!("{other:?}"),
-                                ))
-                            }
-                        };
                         let after = reader.buffer_position() as usize;
-                        let rest = &data[after.min(data.len())..];
-                        let Some(u) = rest.iter().position(|&b| b == b'_') else {
-                            return Err(ctx.unexpected(
-                                Location::Byte(after as u64),
-                                "'_' to start the appended data",
-                                "the end of the file",
-                            ));
-                        };
-                        let appended = Appended {
-                            base64,
-                            data: &rest[u + 1..],
-                            start: (after + u + 1) as u64,
-                        };
+                        let appended = appended_data(ctx, e, at, data, after)?;
                         let settings = settings.ok_or_else(|| no_root(ctx))?;
                         return Ok((settings, pieces, Some(appended)));
                     }
@@ -271,6 +247,41 @@ fn parse_xml<'a>(
     }
     let settings = settings.ok_or_else(|| no_root(ctx))?;
     Ok((settings, pieces, None))
+}
+
+/// The appended data after `<AppendedData encoding="…">` (the tag ends at `after`).
+fn appended_data<'a>(
+    ctx: &Ctx<'_>,
+    e: &BytesStart<'_>,
+    at: Location,
+    data: &'a [u8],
+    after: usize,
+) -> Result<Appended<'a>, ReadError> {
+    let encoding = attr(ctx, e, "encoding", at)?.unwrap_or_default();
+    let base64 = match encoding.as_str() {
+        "raw" => false,
+        "base64" => true,
+        other => {
+            return Err(ctx.unexpected(
+                at,
+                "AppendedData encoding=\"raw\" or \"base64\"",
+                format!("{other:?}"),
+            ))
+        }
+    };
+    let rest = &data[after.min(data.len())..];
+    let Some(u) = rest.iter().position(|&b| b == b'_') else {
+        return Err(ctx.unexpected(
+            Location::Byte(after as u64),
+            "'_' to start the appended data",
+            "the end of the file",
+        ));
+    };
+    Ok(Appended {
+        base64,
+        data: &rest[u + 1..],
+        start: (after + u + 1) as u64,
+    })
 }
 
 fn append_text(storage: &mut Storage, text: &[u8]) {
@@ -664,12 +675,8 @@ impl<'a> Doc<'a> {
         Ok(())
     }
 
-    fn assemble(&self, pieces: &[Piece], value: Option<&str>) -> Result<Dataset, ReadError> {
-        let ctx = &self.ctx;
-        let Some(first) = pieces.first() else {
-            return Err(ctx.unexpected(Location::File, "a <Piece> element", "none"));
-        };
-        // Choose the value array by the first piece's arrays.
+    /// The value array, chosen by the first piece's arrays (its values not read yet).
+    fn choose(&self, first: &Piece, value: Option<&str>) -> Result<Picked, ReadError> {
         let mut selector = Selector::new(value);
         for (section, desc) in &first.arrays {
             let centering = match section {
@@ -687,93 +694,34 @@ impl<'a> Doc<'a> {
                 });
             }
         }
-        let choice = selector.finish(ctx)?;
-        let wanted_section = match choice.centering {
-            Centering::Point => Section::PointData,
-            Centering::Cell => Section::CellData,
+        selector.finish(&self.ctx)
+    }
+
+    fn assemble(&self, pieces: &[Piece], value: Option<&str>) -> Result<Dataset, ReadError> {
+        let ctx = &self.ctx;
+        let Some(first) = pieces.first() else {
+            return Err(ctx.unexpected(Location::File, "a <Piece> element", "none"));
         };
-        let mut points = Vec::new();
-        let mut conn: Vec<i64> = Vec::new();
-        let mut offsets = vec![0usize];
-        let mut types: Vec<i64> = Vec::new();
-        let mut values = Vec::new();
+        let choice = self.choose(first, value)?;
+        let mut all = Assembled {
+            offsets: vec![0],
+            ..Assembled::default()
+        };
         for piece in pieces {
-            let find = |section: Section, name: Option<&str>| {
-                piece
-                    .arrays
-                    .iter()
-                    .find(|(s, d)| *s == section && name.is_none_or(|n| d.name == n))
-                    .map(|(_, d)| d)
-            };
-            let piece_at = Location::Byte(piece.at);
-            let missing =
-                |what: &str| ctx.unexpected(piece_at, format!("{what} in the <Piece>"), "none");
-            let base = points.len() as i64;
-            if piece.points > 0 {
-                let desc =
-                    find(Section::Points, None).ok_or_else(|| missing("a Points DataArray"))?;
-                if desc.components != 3 {
-                    return Err(ctx.unexpected(
-                        desc.at,
-                        "Points with NumberOfComponents=\"3\"",
-                        desc.components.to_string(),
-                    ));
-                }
-                let p = to_points(&self.numbers(desc, piece.points.saturating_mul(3))?);
-                check_points(ctx, desc.at, &p)?;
-                points.extend(p);
-            }
-            if piece.cells > 0 {
-                let cell_array = |name: &str| {
-                    find(Section::Cells, Some(name))
-                        .ok_or_else(|| missing(&format!("the Cells DataArray {name:?}")))
-                };
-                let c = self.integers(cell_array("types")?, piece.cells)?;
-                let ends = self.integers(cell_array("offsets")?, piece.cells)?;
-                let last = ends.last().copied().unwrap_or(0);
-                let conn_desc = cell_array("connectivity")?;
-                let n_conn = usize::try_from(last).map_err(|_| {
-                    ctx.unexpected(conn_desc.at, "non-negative cell offsets", last.to_string())
-                })?;
-                let piece_conn = self.integers(conn_desc, n_conn)?;
-                let start = conn.len();
-                let mut prev = 0usize;
-                for (k, &end) in ends.iter().enumerate() {
-                    match usize::try_from(end) {
-                        Ok(e) if e >= prev && e <= n_conn => {
-                            offsets.push(start + e);
-                            prev = e;
-                        }
-                        _ => {
-                            return Err(ctx.unexpected(
-                                conn_desc.at,
-                                format!("cell offsets growing from 0 to {n_conn}"),
-                                format!("offset {end} for cell {k}"),
-                            ))
-                        }
-                    }
-                }
-                conn.extend(
-                    piece_conn
-                        .iter()
-                        .map(|&i| if i >= 0 { i.saturating_add(base) } else { i }),
-                );
-                types.extend(c);
-            }
-            let count = match choice.centering {
-                Centering::Point => piece.points,
-                Centering::Cell => piece.cells,
-            };
-            let desc = find(wanted_section, Some(&choice.name))
-                .ok_or_else(|| missing(&format!("the DataArray {:?}", choice.name)))?;
-            values.extend(self.numbers(desc, count)?);
+            self.add_piece(piece, &choice, &mut all)?;
         }
+        let Assembled {
+            points,
+            conn,
+            offsets,
+            types,
+            values,
+        } = all;
         let at = Location::Byte(first.at);
         let (connectivity, cell_types) =
             check_cells(ctx, at, points.len(), &conn, &offsets, &types)?;
         let picked = Picked { values, ..choice };
-        let name = picked.name.clone();
-        let sample_type = picked.sample_type;
+        let (name, sample_type) = (picked.name.clone(), picked.sample_type);
         let (values, value_location) =
             point_values(ctx, picked, points.len(), types.len(), || {
                 offsets.windows(2).map(|w| {
@@ -795,6 +743,96 @@ impl<'a> Doc<'a> {
             path: ctx.path.to_owned(),
         }))
     }
+
+    /// Appends one piece's points, cells and values (point indices shifted past the points
+    /// of the pieces before it).
+    fn add_piece(
+        &self,
+        piece: &Piece,
+        choice: &Picked,
+        all: &mut Assembled,
+    ) -> Result<(), ReadError> {
+        let ctx = &self.ctx;
+        let piece_at = Location::Byte(piece.at);
+        let find = |section: Section, name: Option<&str>| {
+            piece
+                .arrays
+                .iter()
+                .find(|(s, d)| *s == section && name.is_none_or(|n| d.name == n))
+                .map(|(_, d)| d)
+                .ok_or_else(|| {
+                    let what = name.map_or_else(
+                        || "a Points DataArray".to_owned(),
+                        |n| format!("the DataArray {n:?}"),
+                    );
+                    ctx.unexpected(piece_at, format!("{what} in the <Piece>"), "none")
+                })
+        };
+        let base = all.points.len() as i64;
+        if piece.points > 0 {
+            let desc = find(Section::Points, None)?;
+            if desc.components != 3 {
+                return Err(ctx.unexpected(
+                    desc.at,
+                    "Points with NumberOfComponents=\"3\"",
+                    desc.components.to_string(),
+                ));
+            }
+            let p = to_points(&self.numbers(desc, piece.points.saturating_mul(3))?);
+            check_points(ctx, desc.at, &p)?;
+            all.points.extend(p);
+        }
+        if piece.cells > 0 {
+            let types = self.integers(find(Section::Cells, Some("types"))?, piece.cells)?;
+            let ends = self.integers(find(Section::Cells, Some("offsets"))?, piece.cells)?;
+            let conn_desc = find(Section::Cells, Some("connectivity"))?;
+            let last = ends.last().copied().unwrap_or(0);
+            let n_conn = usize::try_from(last).map_err(|_| {
+                ctx.unexpected(conn_desc.at, "non-negative cell offsets", last.to_string())
+            })?;
+            let conn = self.integers(conn_desc, n_conn)?;
+            let start = all.conn.len();
+            let mut prev = 0usize;
+            for (k, &end) in ends.iter().enumerate() {
+                match usize::try_from(end) {
+                    Ok(e) if e >= prev && e <= n_conn => {
+                        all.offsets.push(start + e);
+                        prev = e;
+                    }
+                    _ => {
+                        return Err(ctx.unexpected(
+                            conn_desc.at,
+                            format!("cell offsets growing from 0 to {n_conn}"),
+                            format!("offset {end} for cell {k}"),
+                        ))
+                    }
+                }
+            }
+            all.conn.extend(
+                conn.iter()
+                    .map(|&i| if i >= 0 { i.saturating_add(base) } else { i }),
+            );
+            all.types.extend(types);
+        }
+        let (section, count) = match choice.centering {
+            Centering::Point => (Section::PointData, piece.points),
+            Centering::Cell => (Section::CellData, piece.cells),
+        };
+        let desc = find(section, Some(&choice.name))?;
+        all.values.extend(self.numbers(desc, count)?);
+        Ok(())
+    }
+}
+
+/// The pieces read so far, concatenated.
+#[derive(Default)]
+struct Assembled {
+    points: Vec<tetcloud_geom::DVec3>,
+    conn: Vec<i64>,
+    /// Cell offsets with a leading 0.
+    offsets: Vec<usize>,
+    types: Vec<i64>,
+    values: Vec<f64>,
 }
 
 fn ascii_tokens(text: &[u8]) -> impl Iterator<Item = &str> {
