@@ -16,11 +16,11 @@ use tetcloud_geom::DVec3;
 use thiserror::Error;
 
 use crate::camera::Camera;
+use crate::cells::CellField;
 use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
 use crate::fast::{scan_tent_depths, tent, Tent};
 use crate::integrate::{expm1_nonpositive, integrate_band, integrate_segment_with, BandKernel};
-use crate::cells::CellField;
 use crate::layers::{
     clip_fate, draw_cell, finish_fragment, ClipFate, LayerCell, LayerContext, LayerScratch,
 };
@@ -663,20 +663,19 @@ fn render_tile<M: ConvexCells + ?Sized>(
                         let cm = tf.mode();
                         total += if view.perspective {
                             scan_tet_direct::<true>(
-                                setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude,
-                                frags,
+                                setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
                             )
                         } else {
                             scan_tet_direct::<false>(
-                                setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude,
-                                frags,
+                                setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
                             )
                         };
                     }
                     let polygons = &layer_scratch.polygons;
                     total += for_live(buf, frags, thr, |buf, q, p| {
                         let frag = (frags.length[q], frags.f_in[q], frags.f_out[q]);
-                        finish_fragment(layers, &cell, setup, scan, buf, polygons, p, frag);
+                        let alone = Some((band, kern));
+                        finish_fragment(layers, &cell, setup, scan, buf, polygons, p, frag, alone);
                     });
                     return;
                 }

@@ -401,7 +401,11 @@ impl LayerCell {
             face_fields,
             first_level,
             last_level,
-            near: if near.is_finite() { near } else { f64::INFINITY },
+            near: if near.is_finite() {
+                near
+            } else {
+                f64::INFINITY
+            },
             normals,
             gradient,
         }
@@ -424,6 +428,28 @@ impl LayerCell {
         self.levels(ctx.surfaces)
             .iter()
             .any(|&c| (f - c).abs() <= self.near)
+    }
+
+    /// The layer of contour `contour` at its crossing point `x`, seen along `to_eye`.
+    #[inline]
+    fn layer(
+        &self,
+        ctx: &LayerContext<'_>,
+        polygons: &[Option<Polygon>],
+        contour: usize,
+        x: DVec3,
+        to_eye: DVec3,
+    ) -> Segment {
+        let surface = &ctx.surfaces.contours()[contour];
+        let n = self.normal_at(x, to_eye);
+        let t = match surface.transparency {
+            Transparency::Opacity(a) => 1.0 - a,
+            Transparency::Glass(_) => contour
+                .checked_sub(self.first_level)
+                .and_then(|k| polygons.get(k).copied().flatten())
+                .map_or(1.0, |poly| poly.transmittance_at(x)),
+        };
+        ctx.shader.layer(surface, n, to_eye, t)
     }
 
     /// The unit normal at `x` facing the viewer (`v` towards the eye).
@@ -690,9 +716,13 @@ pub(crate) fn finish_fragment(
     polygons: &[Option<Polygon>],
     p: usize,
     (length, f_in, f_out): (f64, f64, f64),
+    alone: Option<(usize, &BandKernel)>,
 ) {
     let tile = scan.rect;
-    let (i, j) = (tile.x0 + (p % scan.tw) as u32, tile.y0 + (p / scan.tw) as u32);
+    let (i, j) = (
+        tile.x0 + (p % scan.tw) as u32,
+        tile.y0 + (p / scan.tw) as u32,
+    );
     let Some((fe, g)) = setup.linear_field() else {
         return;
     };
@@ -704,6 +734,44 @@ pub(crate) fn finish_fragment(
     let (fi, jf) = (f64::from(i), f64::from(j));
     let k = if view.perspective { scan.k[p] } else { 1.0 };
     let ray = RayAt::new(view, fi, jf, k);
+    let crossing_point = |c: f64| {
+        let t = if view.perspective {
+            (c - fe.c) / (g.row(jf) + g.di * fi)
+        } else {
+            (c - (fe.row(jf) + fe.di * fi)) / g.c
+        };
+        ray.at(t)
+    };
+    // The common case: one crossing inside the cell's one grey band, with depth runs. The
+    // same pieces and layer as the general slicing below, without its searches.
+    let levels = cell.levels(ctx.surfaces);
+    if let (true, Some((band, kern)), [c]) = (ctx.accumulate, alone, levels) {
+        let c = *c;
+        if kern.contains(f_in, f_out) && (f_in < c) != (f_out < c) {
+            let at = ((c - f_in) / (f_out - f_in)).clamp(0.0, 1.0);
+            let band = band as u32;
+            buf.add_depth(
+                p,
+                band,
+                kern.depth(length * at, f_in, c),
+                ctx.kernels,
+                ctx.thr,
+            );
+            let layer = cell.layer(
+                ctx,
+                polygons,
+                cell.first_level,
+                crossing_point(c),
+                ray.to_eye,
+            );
+            buf.flush(p, ctx.kernels);
+            buf.add(p, &layer, Compositing::FrontToBack);
+            let behind = kern.depth(length * (1.0 - at), c, f_out);
+            buf.add_depth(p, band, behind, ctx.kernels, ctx.thr);
+            buf.end_fragment(p, ctx.thr);
+            return;
+        }
+    }
     composite_slices(
         ctx,
         cell,
@@ -712,14 +780,7 @@ pub(crate) fn finish_fragment(
         p,
         length,
         (f_in, f_out),
-        |_, c| {
-            let t = if view.perspective {
-                (c - fe.c) / (g.row(jf) + g.di * fi)
-            } else {
-                (c - (fe.row(jf) + fe.di * fi)) / g.c
-            };
-            ray.at(t)
-        },
+        |_, c| crossing_point(c),
         ray.to_eye,
         None,
     );
@@ -768,51 +829,55 @@ fn composite_slices(
             acc = acc.then(seg);
         }
     };
-    for_each_slice(tf, ctx.surfaces.levels(), length, f_in, f_out, |s| match s {
-        Slice::Piece {
-            band,
-            length,
-            f_a,
-            f_b,
-        } => match &ctx.kernels[band] {
-            Some(k) if ctx.accumulate => {
-                buf.add_depth(p, band as u32, k.depth(length, f_a, f_b), ctx.kernels, ctx.thr);
+    for_each_slice(
+        tf,
+        ctx.surfaces.levels(),
+        length,
+        f_in,
+        f_out,
+        |s| match s {
+            Slice::Piece {
+                band,
+                length,
+                f_a,
+                f_b,
+            } => match &ctx.kernels[band] {
+                Some(k) if ctx.accumulate => {
+                    buf.add_depth(
+                        p,
+                        band as u32,
+                        k.depth(length, f_a, f_b),
+                        ctx.kernels,
+                        ctx.thr,
+                    );
+                }
+                Some(k) => put(
+                    buf,
+                    k.segment(
+                        expm1_nonpositive(-k.depth(length, f_a, f_b)),
+                        tf.mode(),
+                        f_a,
+                        f_b,
+                    ),
+                ),
+                None => put(
+                    buf,
+                    integrate_band(
+                        &tf.bands()[band],
+                        tf.density_scale(),
+                        tf.mode(),
+                        length,
+                        f_a,
+                        f_b,
+                    ),
+                ),
+            },
+            Slice::Crossing { contour, at } => {
+                let x = point(at, contours[contour].value);
+                put(buf, cell.layer(ctx, polygons, contour, x, to_eye));
             }
-            Some(k) => put(
-                buf,
-                k.segment(
-                    expm1_nonpositive(-k.depth(length, f_a, f_b)),
-                    tf.mode(),
-                    f_a,
-                    f_b,
-                ),
-            ),
-            None => put(
-                buf,
-                integrate_band(
-                    &tf.bands()[band],
-                    tf.density_scale(),
-                    tf.mode(),
-                    length,
-                    f_a,
-                    f_b,
-                ),
-            ),
         },
-        Slice::Crossing { contour, at } => {
-            let surface = &contours[contour];
-            let x = point(at, surface.value);
-            let n = cell.normal_at(x, to_eye);
-            let t = match surface.transparency {
-                Transparency::Opacity(a) => 1.0 - a,
-                Transparency::Glass(_) => contour
-                    .checked_sub(cell.first_level)
-                    .and_then(|k| polygons.get(k).copied().flatten())
-                    .map_or(1.0, |poly| poly.transmittance_at(x)),
-            };
-            put(buf, ctx.shader.layer(surface, n, to_eye, t));
-        }
-    });
+    );
     if let Some(cap) = exit_cap {
         put(buf, cap);
     }
@@ -842,7 +907,7 @@ impl RayAt {
                 origin: view.eye,
                 dir,
                 scale: k,
-                to_eye: -dir / k,
+                to_eye: dir * (-1.0 / k),
             }
         } else {
             Self {
@@ -883,8 +948,6 @@ fn f_at(
     }
     match setup.linear_field() {
         Some(lin) => eval(lin),
-        None => setup
-            .general_field()
-            .map_or(0.0, |fld| fld.eval(ray.at(t))),
+        None => setup.general_field().map_or(0.0, |fld| fld.eval(ray.at(t))),
     }
 }

@@ -231,29 +231,23 @@ impl LaneExclusion<'_> {
         near: 0.0,
     };
 
-    /// The excluded lanes of `g`, as bits.
+    /// The excluded covered lanes of `g`, as a mask and as bits.
     #[inline(always)]
-    fn lanes(&self, g: &TetGroup) -> u32 {
+    fn lanes(&self, g: &TetGroup) -> (V, u32) {
+        let mut ex = V::ZERO.simd_ne(V::ZERO);
         if self.levels.is_empty() {
-            return 0;
+            return (ex, 0);
         }
         let near = V::splat(self.near);
-        let mut ex = V::ZERO.simd_ne(V::ZERO);
         for &c in self.levels {
             let c = V::splat(c);
             let cross = g.f_in.simd_lt(c) ^ g.f_out.simd_lt(c);
             let close = (g.f_in - c).abs().simd_le(near) | (g.f_out - c).abs().simd_le(near);
             ex |= cross | close;
         }
-        ex.to_bitmask() & g.covered_bits
+        ex &= g.covered;
+        (ex, ex.to_bitmask())
     }
-}
-
-/// The lane mask with bit `l` of `bits` in lane `l`.
-#[inline(always)]
-fn mask_of(bits: u32) -> V {
-    let b = |l: u32| if bits & (1 << l) != 0 { 1.0 } else { 0.0 };
-    V::new([b(0), b(1), b(2), b(3)]).simd_ne(V::ZERO)
 }
 
 /// Adds the optical depth of tetrahedron `tet` (in band `band`, whose kernel is `kern`) to
@@ -290,7 +284,7 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
     for_tet_groups::<PERSPECTIVE>(setup, tet, rect, scan, |g| {
         let c = BandCut::new(g, v_band_lo, v_band_hi, below_end);
         let same_band = same_band(&run_band[g.base..g.base + LANES], band);
-        let ex = exclude.lanes(g);
+        let (ex_mask, ex) = exclude.lanes(g);
         if g.covered_bits & !ex & !(c.handled.to_bitmask() & same_band) != 0 {
             hand_back(g, rest, &mut n_rest);
             return;
@@ -298,7 +292,7 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
         let mut covered = g.covered;
         if ex != 0 {
             hand_back_lanes(g, ex, rest, &mut n_rest);
-            covered &= !mask_of(ex);
+            covered &= !ex_mask;
         }
         let mut d = depth_of.depth(g.len, g.f_in, g.f_out);
         if (g.covered & c.cut).any() {
@@ -369,7 +363,7 @@ pub(crate) fn scan_tet_direct<const PERSPECTIVE: bool>(
     };
     for_tet_groups::<PERSPECTIVE>(setup, tet, rect, scan, |g| {
         let c = BandCut::new(g, v_band_lo, v_band_hi, below_end);
-        let ex = exclude.lanes(g);
+        let (_, ex) = exclude.lanes(g);
         if g.covered_bits & !ex & !c.handled.to_bitmask() != 0 {
             hand_back(g, rest, &mut n_rest);
             return;

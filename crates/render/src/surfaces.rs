@@ -400,7 +400,14 @@ impl Shader {
             let h = (l.to_light + v).normalize_or_zero();
             let nh = n.dot(h).max(0.0);
             let spec = if s.ks > 0.0 && nh > 0.0 {
-                s.ks * nh.powf(s.shininess)
+                // Integer exponents (the usual ones) by repeated squaring: a few multiplies
+                // instead of a libm pow.
+                let whole = s.shininess.fract() == 0.0 && s.shininess <= 1024.0;
+                s.ks * if whole {
+                    nh.powi(s.shininess as i32)
+                } else {
+                    nh.powf(s.shininess)
+                }
             } else {
                 0.0
             };

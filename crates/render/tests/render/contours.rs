@@ -98,10 +98,10 @@ pub fn random_view(r: &mut impl Rng, perspective: bool, size: u32) -> RefCamera 
     }
 }
 
-/// `f = |p|` on a random Delaunay cloud, opaque contour 0.5 and no cloud: every pixel whose
+/// `f = |p|` on a random Delaunay cloud, opaque contour 0.5, with and without a cloud: every pixel whose
 /// ray passes well inside the sphere (the piecewise-linear surface is within 0.06 of it on
-/// this mesh) has alpha exactly 1, from many views, perspective and orthographic; every ray
-/// that misses the sphere by as much has alpha exactly 0. Not one pinhole.
+/// this mesh) has alpha exactly 1, from many views, perspective and orthographic; without a
+/// cloud, every ray that misses the sphere by as much has alpha exactly 0. Not one pinhole.
 #[test]
 fn opaque_contour_is_watertight() {
     let mesh = delaunay_cube(3000, 17);
@@ -117,10 +117,22 @@ fn opaque_contour_is_watertight() {
         [0.0, 2.0],
     )
     .unwrap();
-    let tf = empty_tf();
+    // Without a cloud (the general path) and inside one grey band (the fused kernels, which
+    // leave the crossing lanes to the layer path).
+    let cloud = TransferFunction::new(
+        vec![tetcloud_render::Band::new(
+            [0.0, 2.0],
+            [0.9, 0.5, 0.2],
+            [0.2, 0.6],
+        )],
+        1.0,
+        tetcloud_render::ColorMode::Constant,
+    )
+    .unwrap();
     let mut r = rng(5);
     let (mut inside, mut outside) = (0usize, 0usize);
-    for view in 0..12 {
+    for view in 0..24 {
+        let tf = if view < 12 { empty_tf() } else { cloud.clone() };
         let cam = random_view(&mut r, view % 2 == 0, 48);
         let img = draw(
             &mesh,
@@ -142,7 +154,7 @@ fn opaque_contour_is_watertight() {
                         "view {view} {cam:?}: pinhole at ({i}, {j}), d = {dist}"
                     );
                     inside += 1;
-                } else if dist > 0.56 {
+                } else if dist > 0.56 && view < 12 {
                     assert_eq!(
                         a, 0.0,
                         "view {view}: stray surface at ({i}, {j}), d = {dist}"
