@@ -340,6 +340,7 @@ pub(crate) fn draw(cx: &mut Ctx<'_>, legend: &Legend, layout: &Layout) {
     }
     cx.occupied.take(panel_rect);
     cx.drawn.legend_bar = Some(layout.bar);
+    cx.drawn.legend_panel = Some(panel_rect);
 }
 
 /// The legend's geometry: bar at the right edge, vertically centred with its title; as many
@@ -393,6 +394,9 @@ pub(crate) fn layout(cx: &Ctx<'_>, legend: &Legend) -> Option<Layout> {
     let mut placed: Vec<(f64, Placed)> = Vec::new();
     for (v, text) in ticks.values.iter().zip(texts) {
         let y = row(*v);
+        if !y.is_finite() {
+            continue;
+        }
         let p = Placed {
             x: rect.x1 + tick + gap,
             y: y - text.height() / 2.0,

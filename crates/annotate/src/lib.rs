@@ -202,6 +202,8 @@ pub struct Drawn {
     pub labels: Vec<DrawnLabel>,
     /// The legend's bar, if the legend was drawn.
     pub legend_bar: Option<LegendBar>,
+    /// The legend's backing panel: everything of the legend lies inside it.
+    pub legend_panel: Option<Rect>,
     /// The square the triad was drawn in.
     pub triad: Option<Rect>,
 }
@@ -263,10 +265,10 @@ pub fn annotate(image: &mut RgbaImage, camera: &Camera, spec: &Annotations) -> D
     if let Some((legend, lay)) = &layout {
         legend::draw(&mut cx, legend, lay);
     }
+    if let (Some(axes), Some(square)) = (&spec.axes, triad_square) {
+        triad::draw(&mut cx, &proj, axes, square);
+    }
     if let Some((axes, geometry)) = boxed {
-        if let Some(square) = triad_square {
-            triad::draw(&mut cx, &proj, axes, square);
-        }
         axes::draw_labels(&mut cx, &proj, axes, &geometry);
     }
     cx.drawn
@@ -312,12 +314,16 @@ impl Metrics {
             px,
             color,
             halo: match self.outline {
-                Outline::Halo => Some((Lin::BLACK, 0.8, (f64::from(px) / 9.0).max(1.2))),
+                Outline::Halo => Some((Lin::BLACK, HALO_OPACITY, (f64::from(px) / 9.0).max(1.2))),
                 Outline::None => None,
             },
         }
     }
 }
+
+/// The halo's opacity: light labels over white keep a WCAG "AA" contrast (4.5:1) against the
+/// halo's darkest pixels (`(0.89 + 0.05)/(0.12·1 + 0.05) ≈ 5.5`).
+const HALO_OPACITY: f32 = 0.88;
 
 /// The text colour of labels.
 pub(crate) fn label_color() -> Lin {

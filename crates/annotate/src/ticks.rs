@@ -139,7 +139,16 @@ impl ValueAxis {
             // Non-positive values cannot be shown: they sit at the bottom.
             Scale::Log if v <= 0.0 => self.lo.log10(),
             Scale::Log => v.log10(),
-            Scale::SymLog { linthresh } => v.signum() * (v.abs() / linthresh).ln_1p(),
+            Scale::SymLog { linthresh } => {
+                let x = v.abs() / linthresh;
+                // ln(1 + x) = ln|v| − ln(c) once x overflows.
+                let t = if x.is_finite() {
+                    x.ln_1p()
+                } else {
+                    v.abs().ln() - linthresh.ln()
+                };
+                v.signum() * t
+            }
         }
     }
 
@@ -147,7 +156,16 @@ impl ValueAxis {
         match self.scale {
             Scale::Linear => t,
             Scale::Log => 10f64.powf(t),
-            Scale::SymLog { linthresh } => t.signum() * linthresh * t.abs().exp_m1(),
+            Scale::SymLog { linthresh } => {
+                let e = t.abs().exp_m1();
+                // c·(e^t − 1) ≈ e^(t + ln c) once e^t overflows.
+                let m = if e.is_finite() {
+                    linthresh * e
+                } else {
+                    (t.abs() + linthresh.ln()).exp()
+                };
+                t.signum() * m
+            }
         }
     }
 
@@ -617,6 +635,15 @@ mod tests {
         );
         assert!((a.fraction(0.0) - a.fraction(-0.0)).abs() < 1e-15);
         assert!((a.value_at(a.fraction(-37.0)) + 37.0).abs() < 1e-9);
+        // A threshold so small that |v|/c overflows: still finite, still monotonic.
+        let wide = ValueAxis::new(Scale::SymLog { linthresh: 1e-300 }, -1e300, 1e300).unwrap();
+        let f = [-1e300, -1.0, 0.0, 1e-300, 1.0, 1e300].map(|v| wide.fraction(v));
+        assert!(
+            f.iter().all(|x| x.is_finite()) && f.windows(2).all(|w| w[0] < w[1]),
+            "{f:?}"
+        );
+        assert!((f[0], f[5]) == (0.0, 1.0));
+        assert!((wide.value_at(1.0) / 1e300 - 1.0).abs() < 1e-9);
     }
 
     #[test]
