@@ -34,13 +34,28 @@ fn main() -> ExitCode {
     } else {
         (scenes::gradient(size), scenes::gradient_annotations())
     };
-    let drawn = tetcloud_annotate::annotate(&mut image, &scenes::camera(size), &spec);
+    // The best of 5 runs (the shared machine's load moves single timings a lot).
+    let mut seconds = f64::INFINITY;
+    let mut annotated = image.clone();
+    let mut drawn = tetcloud_annotate::Drawn::default();
+    for _ in 0..5 {
+        annotated = image.clone();
+        let start = std::time::Instant::now();
+        drawn = tetcloud_annotate::annotate(&mut annotated, &scenes::camera(size), &spec);
+        seconds = seconds.min(start.elapsed().as_secs_f64());
+    }
+    let image = annotated;
     if let Err(e) = image.save(out) {
         eprintln!("{out}: {e}");
         return ExitCode::FAILURE;
     }
     let texts: Vec<&str> = drawn.labels.iter().map(|l| l.text.as_str()).collect();
-    println!("{out}: {} labels: {}", texts.len(), texts.join(" "));
+    println!(
+        "{out}: {} labels in {:.1} ms (best of 5): {}",
+        texts.len(),
+        seconds * 1e3,
+        texts.join(" ")
+    );
     if std::env::var_os("DEMO_DEBUG").is_some() {
         for l in &drawn.labels {
             println!("{:?} {:?} {:?}", l.kind, l.text, l.rect);

@@ -291,7 +291,17 @@ pub(crate) fn draw_box(
 
 /// Ticks, tick labels and axis names along one chosen edge per axis.
 pub(crate) fn draw_labels(cx: &mut Ctx<'_>, proj: &Projector, axes: &Axes, drawn: &Drawn) {
-    let mut marks = Layer::full(cx.canvas.width(), cx.canvas.height());
+    // Tick marks reach out from the box's projection by a tick length.
+    let corners = (0..8).filter_map(|k| proj.point(drawn.b.corner(k), drawn.b.near));
+    let extent = corners.fold(None, |acc: Option<Rect>, p| {
+        let r = Rect::centred(p[0], p[1], 0.0, 0.0);
+        Some(acc.map_or(r, |a| a.union(&r)))
+    });
+    let Some(extent) = extent else {
+        return;
+    };
+    let (w, h) = (cx.canvas.width(), cx.canvas.height());
+    let mut marks = Layer::new(extent.grown(cx.m.u(5.0) + 4.0), w, h);
     let image = cx.canvas.bounds();
     for axis in Axis::ALL {
         if let Some(e) = choose_edge(proj, &drawn.b, &drawn.edges, axis.index(), image) {
@@ -305,17 +315,34 @@ pub(crate) fn draw_labels(cx: &mut Ctx<'_>, proj: &Projector, axes: &Axes, drawn
 fn draw_edges(cx: &mut Ctx<'_>, proj: &Projector, b: &BoxGeom, edges: &[Edge], keep_out: &[Rect]) {
     let m = cx.m;
     let (w, h) = (cx.canvas.width(), cx.canvas.height());
-    let mut front = Layer::full(w, h);
-    let mut back = Layer::full(w, h);
+    let segments: Vec<(&Edge, [f64; 2], [f64; 2])> = edges
+        .iter()
+        .filter_map(|e| {
+            let (p, q) = proj.segment(b.corner(e.from), b.corner(e.to), b.near)?;
+            Some((e, p, q))
+        })
+        .collect();
+    // Layers only as large as the projected box (within the image).
+    let Some(extent) = segments
+        .iter()
+        .map(|(_, p, q)| Rect {
+            x0: p[0].min(q[0]),
+            y0: p[1].min(q[1]),
+            x1: p[0].max(q[0]),
+            y1: p[1].max(q[1]),
+        })
+        .reduce(|a, b| a.union(&b))
+    else {
+        return;
+    };
+    let mut front = Layer::new(extent.grown(4.0), w, h);
+    let mut back = Layer::new(extent.grown(4.0), w, h);
     let width = m.stroke(1.1, 1.0);
     let dash = Dash {
         on: m.u(4.0).max(2.0),
         off: m.u(3.5).max(2.0),
     };
-    for e in edges {
-        let Some((p, q)) = proj.segment(b.corner(e.from), b.corner(e.to), b.near) else {
-            continue;
-        };
+    for (e, p, q) in segments {
         if e.front_faces > 0 {
             front.stroke(p, q, width, None);
         } else {

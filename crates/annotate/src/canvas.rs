@@ -286,6 +286,7 @@ impl Layer {
     }
 
     /// A layer over the whole image.
+    #[cfg(test)]
     pub(crate) fn full(width: u32, height: u32) -> Self {
         Self::new(
             Rect {
@@ -309,6 +310,7 @@ impl Layer {
     }
 
     /// Coverage at image pixel `(x, y)` (0 outside the layer).
+    #[cfg(test)]
     pub(crate) fn at(&self, x: i64, y: i64) -> f32 {
         let (c, r) = (x - self.x0, y - self.y0);
         if c < 0 || r < 0 || c >= self.w as i64 || r >= self.h as i64 {
@@ -541,14 +543,18 @@ impl Layer {
                 }
             }
         }
-        for row in 0..out.h {
-            for col in 0..out.w {
-                let (x, y) = (out.x0 + col as i64, out.y0 + row as i64);
-                let mut best = 0.0f32;
-                for &(dx, dy, w) in &offsets {
-                    best = best.max(self.at(x + dx, y + dy) * w);
+        // Splat each covered pixel over the disc (cost ∝ covered pixels: thin strokes are
+        // cheap however large their layer).
+        for row in 0..self.h {
+            for col in 0..self.w {
+                let c = self.cov[row * self.w + col];
+                if c <= 0.0 {
+                    continue;
                 }
-                out.cov[row * out.w + col] = best;
+                let (x, y) = (self.x0 + col as i64, self.y0 + row as i64);
+                for &(dx, dy, w) in &offsets {
+                    out.put(x + dx, y + dy, c * w);
+                }
             }
         }
         out
