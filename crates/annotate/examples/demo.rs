@@ -29,22 +29,24 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let (mut image, spec) = if torus {
+    let (image, spec) = if torus {
         (scenes::torus_frame(size), scenes::torus_annotations())
     } else {
         (scenes::gradient(size), scenes::gradient_annotations())
     };
     // The best of 5 runs (the shared machine's load moves single timings a lot).
     let mut seconds = f64::INFINITY;
-    let mut annotated = image.clone();
-    let mut drawn = tetcloud_annotate::Drawn::default();
+    let mut result = None;
     for _ in 0..5 {
-        annotated = image.clone();
+        let mut annotated = image.clone();
         let start = std::time::Instant::now();
-        drawn = tetcloud_annotate::annotate(&mut annotated, &scenes::camera(size), &spec);
+        let drawn = tetcloud_annotate::annotate(&mut annotated, &scenes::camera(size), &spec);
         seconds = seconds.min(start.elapsed().as_secs_f64());
+        result = Some((annotated, drawn));
     }
-    let image = annotated;
+    let Some((image, drawn)) = result else {
+        return ExitCode::FAILURE;
+    };
     if let Err(e) = image.save(out) {
         eprintln!("{out}: {e}");
         return ExitCode::FAILURE;
