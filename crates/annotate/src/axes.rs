@@ -427,6 +427,54 @@ fn inside_fraction(p: [f64; 2], q: [f64; 2], r: Rect) -> f64 {
     (hi - lo).max(0.0)
 }
 
+/// An edge as seen on screen: its ends, unit direction and the outward unit normal (away from
+/// the box's projected centre).
+struct EdgeView {
+    s0: [f64; 2],
+    s1: [f64; 2],
+    dir: [f64; 2],
+    n: [f64; 2],
+}
+
+impl EdgeView {
+    /// `None` when an end is behind the eye or the edge is shorter than `min_len` on screen
+    /// (seen end-on: its ticks would pile up).
+    fn new(proj: &Projector, b: &BoxGeom, e: Edge, centre: [f64; 2], min_len: f64) -> Option<Self> {
+        let s0 = proj.point(b.corner(e.from), b.near)?;
+        let s1 = proj.point(b.corner(e.to), b.near)?;
+        let d = [s1[0] - s0[0], s1[1] - s0[1]];
+        let len = d[0].hypot(d[1]);
+        if len.is_nan() || len < min_len {
+            return None;
+        }
+        let dir = [d[0] / len, d[1] / len];
+        let mid = [(s0[0] + s1[0]) / 2.0, (s0[1] + s1[1]) / 2.0];
+        let mut n = [-dir[1], dir[0]];
+        let out = n[0] * (mid[0] - centre[0]) + n[1] * (mid[1] - centre[1]);
+        if out < 0.0 || (out == 0.0 && n[1] < 0.0) {
+            n = [-n[0], -n[1]];
+        }
+        Some(Self { s0, s1, dir, n })
+    }
+
+    /// The point at fraction `f` from `s0` to `s1`.
+    fn at(&self, f: f64) -> [f64; 2] {
+        [
+            self.s0[0] + (self.s1[0] - self.s0[0]) * f,
+            self.s0[1] + (self.s1[1] - self.s0[1]) * f,
+        ]
+    }
+
+    /// How far a label reaches along the edge and out from it.
+    fn along(&self, t: &Text) -> f64 {
+        t.width() * self.dir[0].abs() + t.height() * self.dir[1].abs()
+    }
+
+    fn across(&self, t: &Text) -> f64 {
+        t.width() * self.n[0].abs() + t.height() * self.n[1].abs()
+    }
+}
+
 /// Ticks, labels and the axis name along one edge.
 #[allow(clippy::too_many_arguments)]
 fn label_edge(
@@ -440,60 +488,13 @@ fn label_edge(
     marks: &mut Layer,
 ) {
     let m = cx.m;
-    let a = axis.index();
-    let (w0, w1) = (b.corner(e.from), b.corner(e.to));
-    let (Some(s0), Some(s1)) = (proj.point(w0, b.near), proj.point(w1, b.near)) else {
+    let Some(view) = EdgeView::new(proj, b, e, centre, 2.5 * f64::from(m.px)) else {
         return;
     };
-    let d = [s1[0] - s0[0], s1[1] - s0[1]];
-    let len = d[0].hypot(d[1]);
-    let line = f64::from(m.px);
-    if len.is_nan() || len < 2.5 * line {
-        return; // seen end-on: the ticks would pile up
-    }
-    let dir = [d[0] / len, d[1] / len];
-    let mid = [(s0[0] + s1[0]) / 2.0, (s0[1] + s1[1]) / 2.0];
-    let mut n = [-dir[1], dir[0]];
-    let out = n[0] * (mid[0] - centre[0]) + n[1] * (mid[1] - centre[1]);
-    if out < 0.0 || (out == 0.0 && n[1] < 0.0) {
-        n = [-n[0], -n[1]];
-    }
-    let factor = axes.factor(a);
-    let (d0, d1) = (w0[a] / factor, w1[a] / factor);
-    let world_at = |v: f64| {
-        let mut p = w0;
-        p[a] = v * factor;
-        p
-    };
-    let tick_len = m.u(5.0);
-    let gap = m.u(4.0);
-    let extent = |t: &Text| t.width() * n[0].abs() + t.height() * n[1].abs();
-    let along = |t: &Text| t.width() * dir[0].abs() + t.height() * dir[1].abs();
-    // As many ticks as fit with their labels' extent along the edge.
-    let mut chosen = None;
-    for count in (2..=9).rev() {
-        let ticks = linear_ticks(d0.min(d1), d0.max(d1), count);
-        let texts: Vec<Text> = ticks.labels.iter().map(|s| Text::new(s, m.px)).collect();
-        let pos: Vec<Option<[f64; 2]>> = ticks
-            .values
-            .iter()
-            .map(|&v| proj.point(world_at(v), b.near))
-            .collect();
-        let need = texts.iter().map(along).fold(0.0, f64::max) + m.u(6.0);
-        let spacing = pos
-            .windows(2)
-            .filter_map(|w| Some((w[1]?[0] - w[0]?[0]).hypot(w[1]?[1] - w[0]?[1])))
-            .fold(f64::INFINITY, f64::min);
-        let fits = spacing >= need;
-        chosen = Some((ticks, texts, pos));
-        if fits {
-            break;
-        }
-    }
-    let Some((_, texts, pos)) = chosen else {
-        return;
-    };
+    let (texts, pos) = fit_ticks(cx, proj, b, axes, e, &view);
+    let (tick_len, gap) = (m.u(5.0), m.u(4.0));
     let style = m.text_style(label_color(), m.px);
+    let n = view.n;
     let mut reach = 0.0f64;
     for (t, p) in texts.iter().zip(&pos) {
         let Some(p) = *p else {
@@ -504,44 +505,89 @@ fn label_edge(
             p[1] + n[1] * (tick_len + gap),
         ];
         let (x, y) = outward_corner(q, n, t.width(), t.height());
-        if cx
-            .label(t, x, y, LabelKind::AxisTick(axis), &style, m.u(6.0))
-            .is_some()
-        {
-            marks.stroke(
-                p,
-                [p[0] + n[0] * tick_len, p[1] + n[1] * tick_len],
-                m.stroke(1.2, 1.0),
-                None,
-            );
-            reach = reach.max(extent(t));
+        let kind = LabelKind::AxisTick(axis);
+        if cx.label(t, x, y, kind, &style, m.u(6.0)).is_some() {
+            let end = [p[0] + n[0] * tick_len, p[1] + n[1] * tick_len];
+            marks.stroke(p, end, m.stroke(1.2, 1.0), None);
+            reach = reach.max(view.across(t));
         }
     }
-    let name = axes.names[a].trim();
-    if name.is_empty() {
-        return;
+    let name = axes.names[axis.index()].trim();
+    if !name.is_empty() {
+        place_name(
+            cx,
+            &view,
+            &Text::new(name, m.px),
+            tick_len + gap + reach,
+            axis,
+        );
     }
-    let text = Text::new(name, m.px);
+}
+
+/// The tick labels along the edge (nice values of the data coordinate) and where their ticks
+/// land: as many as fit with their labels' extent along the edge.
+fn fit_ticks(
+    cx: &Ctx<'_>,
+    proj: &Projector,
+    b: &BoxGeom,
+    axes: &Axes,
+    e: Edge,
+    view: &EdgeView,
+) -> (Vec<Text>, Vec<Option<[f64; 2]>>) {
+    let m = cx.m;
+    let a = e.axis;
+    let (w0, w1) = (b.corner(e.from), b.corner(e.to));
+    let factor = axes.factor(a);
+    let (d0, d1) = (w0[a] / factor, w1[a] / factor);
+    let world_at = |v: f64| {
+        let mut p = w0;
+        p[a] = v * factor;
+        p
+    };
+    let mut chosen = (Vec::new(), Vec::new());
+    for count in (2..=9).rev() {
+        let ticks = linear_ticks(d0.min(d1), d0.max(d1), count);
+        let texts: Vec<Text> = ticks.labels.iter().map(|s| Text::new(s, m.px)).collect();
+        let pos: Vec<Option<[f64; 2]>> = ticks
+            .values
+            .iter()
+            .map(|&v| proj.point(world_at(v), b.near))
+            .collect();
+        let need = texts.iter().map(|t| view.along(t)).fold(0.0, f64::max) + m.u(6.0);
+        let spacing = pos
+            .windows(2)
+            .filter_map(|w| Some((w[1]?[0] - w[0]?[0]).hypot(w[1]?[1] - w[0]?[1])))
+            .fold(f64::INFINITY, f64::min);
+        chosen = (texts, pos);
+        if spacing >= need {
+            break;
+        }
+    }
+    chosen
+}
+
+/// The axis name: beside the middle of the edge beyond the tick labels (`offset` out), a little
+/// off the middle, or — with no room beside it, a long name by an edge near the image's border
+/// — past an end of the edge, the upper end first.
+fn place_name(cx: &mut Ctx<'_>, view: &EdgeView, text: &Text, offset: f64, axis: Axis) {
+    let m = cx.m;
+    let style = m.text_style(label_color(), m.px);
     let (tw, th) = (text.width(), text.height());
-    // Beside the middle of the edge, beyond the tick labels, or a little off the middle.
-    let off = tick_len + gap + reach + m.u(6.0);
+    let (n, dir) = (view.n, view.dir);
+    let off = offset + m.u(6.0);
+    let kind = LabelKind::AxisName(axis);
     for f in [0.5, 0.38, 0.62, 0.26, 0.74] {
-        let p = [s0[0] + d[0] * f, s0[1] + d[1] * f];
+        let p = view.at(f);
         let q = [p[0] + n[0] * off, p[1] + n[1] * off];
         let (x, y) = outward_corner(q, n, tw, th);
-        if cx
-            .label(&text, x, y, LabelKind::AxisName(axis), &style, m.u(4.0))
-            .is_some()
-        {
+        if cx.label(text, x, y, kind, &style, m.u(4.0)).is_some() {
             return;
         }
     }
-    // No room beside it (a long name by an edge near the image's border): past an end of the
-    // edge, the upper end first.
-    let ends = if s0[1] <= s1[1] {
-        [(s0, -1.0), (s1, 1.0)]
+    let ends = if view.s0[1] <= view.s1[1] {
+        [(view.s0, -1.0), (view.s1, 1.0)]
     } else {
-        [(s1, 1.0), (s0, -1.0)]
+        [(view.s1, 1.0), (view.s0, -1.0)]
     };
     for (end, sign) in ends {
         // Diagonally out: along the edge and away from the box, clear of the edges meeting
@@ -551,10 +597,7 @@ fn label_edge(
         let e = [ex / el, ey / el];
         let q = [end[0] + e[0] * m.u(8.0), end[1] + e[1] * m.u(8.0)];
         let (x, y) = outward_corner(q, e, tw, th);
-        if cx
-            .label(&text, x, y, LabelKind::AxisName(axis), &style, m.u(4.0))
-            .is_some()
-        {
+        if cx.label(text, x, y, kind, &style, m.u(4.0)).is_some() {
             return;
         }
     }

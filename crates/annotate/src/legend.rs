@@ -388,58 +388,17 @@ pub(crate) fn layout(cx: &Ctx<'_>, legend: &Legend) -> Option<Layout> {
         y1: bar_y0 + bar_h,
     };
     let bar = LegendBar { rect, axis };
-    let row = |v: f64| bar.y_of(v).clamp(rect.y0, rect.y1 - 1.0).floor() + 0.5;
+    let placed = place_ticks(&bar, &ticks.values, texts, tick + gap, m.u(3.0));
+    let contours = place_contours(cx, legend, &bar);
     let mut area = rect;
-    // Ticks: a label touching the previous one is left out, with its mark.
-    let mut placed: Vec<(f64, Placed)> = Vec::new();
-    for (v, text) in ticks.values.iter().zip(texts) {
-        let y = row(*v);
-        if !y.is_finite() {
-            continue;
-        }
-        let p = Placed {
-            x: rect.x1 + tick + gap,
-            y: y - text.height() / 2.0,
-            text,
-        };
-        let r = p.rect();
-        if placed
-            .iter()
-            .all(|(_, q)| !q.rect().grown(m.u(3.0)).overlaps(&r))
-        {
-            area = area.union(&r);
-            placed.push((y, p));
-        }
+    for (_, p) in &placed {
+        area = area.union(&p.rect());
     }
-    // Contours: pointers on the left, values beside them.
-    let mut contours: Vec<LegendContour> = legend
-        .contours
-        .iter()
-        .copied()
-        .filter(|c| c.value.is_finite() && (0.0..=1.0).contains(&axis.fraction(c.value)))
-        .collect();
-    contours.sort_by(|a, b| a.value.total_cmp(&b.value));
-    let mut marks = Vec::new();
-    let mut taken: Vec<Rect> = Vec::new();
-    for c in contours {
-        let y = row(c.value);
-        let base = rect.x0 - m.u(2.0) - m.u(8.0);
-        area.x0 = area.x0.min(base);
-        let text = Text::new(&format_value(c.value), px);
-        let p = Placed {
-            x: base - m.u(6.0) - text.width(),
-            y: y - text.height() / 2.0,
-            text,
-        };
-        let r = p.rect();
-        let label = if r.x0 >= 1.0 && taken.iter().all(|t| !t.grown(m.u(3.0)).overlaps(&r)) {
-            taken.push(r);
-            area = area.union(&r);
-            Some(p)
-        } else {
-            None
-        };
-        marks.push((c, y, label));
+    for (_, _, p) in &contours {
+        area.x0 = area.x0.min(rect.x0 - m.u(10.0));
+        if let Some(p) = p {
+            area = area.union(&p.rect());
+        }
     }
     let title = (title.width() > 0.0).then(|| {
         // Left-aligned with the bar, moved left as far as a long title needs.
@@ -455,11 +414,84 @@ pub(crate) fn layout(cx: &Ctx<'_>, legend: &Legend) -> Option<Layout> {
     Some(Layout {
         bar,
         ticks: placed,
-        contours: marks,
+        contours,
         title,
         tick,
         panel: area.grown(m.u(7.0)),
     })
+}
+
+/// The pixel-centre row of `v` on the bar.
+fn row(bar: &LegendBar, v: f64) -> f64 {
+    bar.y_of(v).clamp(bar.rect.y0, bar.rect.y1 - 1.0).floor() + 0.5
+}
+
+/// Tick labels right of the bar (`offset` from it), each centred on its row; a label closer
+/// than `pad` to the previous one is left out, with its mark.
+fn place_ticks(
+    bar: &LegendBar,
+    values: &[f64],
+    texts: Vec<Text>,
+    offset: f64,
+    pad: f64,
+) -> Vec<(f64, Placed)> {
+    let mut placed: Vec<(f64, Placed)> = Vec::new();
+    for (v, text) in values.iter().zip(texts) {
+        let y = row(bar, *v);
+        if !y.is_finite() {
+            continue;
+        }
+        let p = Placed {
+            x: bar.rect.x1 + offset,
+            y: y - text.height() / 2.0,
+            text,
+        };
+        let r = p.rect();
+        if placed
+            .iter()
+            .all(|(_, q)| !q.rect().grown(pad).overlaps(&r))
+        {
+            placed.push((y, p));
+        }
+    }
+    placed
+}
+
+/// Contour values inside the bar's range, in order, with their rows and the labels left of
+/// their pointers (`None` where a label would touch the previous one or leave the image).
+fn place_contours(
+    cx: &Ctx<'_>,
+    legend: &Legend,
+    bar: &LegendBar,
+) -> Vec<(LegendContour, f64, Option<Placed>)> {
+    let m = cx.m;
+    let mut contours: Vec<LegendContour> = legend
+        .contours
+        .iter()
+        .copied()
+        .filter(|c| c.value.is_finite() && (0.0..=1.0).contains(&bar.axis.fraction(c.value)))
+        .collect();
+    contours.sort_by(|a, b| a.value.total_cmp(&b.value));
+    let mut out = Vec::new();
+    let mut taken: Vec<Rect> = Vec::new();
+    for c in contours {
+        let y = row(bar, c.value);
+        let base = bar.rect.x0 - m.u(10.0);
+        let text = Text::new(&format_value(c.value), m.px);
+        let p = Placed {
+            x: base - m.u(6.0) - text.width(),
+            y: y - text.height() / 2.0,
+            text,
+        };
+        let r = p.rect();
+        let label =
+            (r.x0 >= 1.0 && taken.iter().all(|t| !t.grown(m.u(3.0)).overlaps(&r))).then(|| {
+                taken.push(r);
+                p
+            });
+        out.push((c, y, label));
+    }
+    out
 }
 
 /// The title, cut with an ellipsis to at most `max_w` pixels.
@@ -527,6 +559,7 @@ fn draw_contour_mark(cx: &mut Ctx<'_>, lb: &LegendBar, c: &LegendContour, y: f64
     let m = cx.m;
     let bar = lb.rect;
     let (w, h) = (cx.canvas.width(), cx.canvas.height());
+    // The pointer spans 2..10 units left of the bar (`place_contours` leaves that room).
     let tip = bar.x0 - m.u(2.0);
     let base = tip - m.u(8.0);
     let half = m.u(5.0);
