@@ -9,7 +9,8 @@
 //! * **log**: the decades `10^k` inside the range, every second, third (`1e-3, 1, 1e3`), fifth
 //!   … decade when there are too many; within less than two decades the `1, 2, 5` multiples, and linear ticks when
 //!   even those are fewer than two;
-//! * **symmetric log**: `0` and `±10^k` outside the linear threshold, thinned the same way.
+//! * **symmetric log**: `0` and `±10^k` outside the linear threshold, thinned the same way
+//!   from each side's largest decade down.
 //!
 //! Labels are the shortest honest strings: tick values are multiples of the step, printed with
 //! exactly the digits the step needs, the same for every tick (`0.3`, never
@@ -254,57 +255,51 @@ impl ValueAxis {
     }
 
     fn symlog_ticks(&self, linthresh: f64, max_count: usize) -> Ticks {
-        // Candidates: 0 and ±10^k from the threshold's decade outwards, inside the range.
+        // Candidates: 0 and ±10^k from the threshold's decade outwards, inside the range; on
+        // each side every decade, or every 2nd, 3rd, 5th … counted down from that side's
+        // largest, so the ends of the range are marked.
         let k0 = decade_ceil(linthresh);
         let top = decade_floor(self.lo.abs().max(self.hi.abs()).max(linthresh));
-        let mut cands: Vec<(i8, i32)> = Vec::new();
-        for k in (k0..=top).rev() {
-            if -pow10(k) >= self.lo {
-                cands.push((-1, k));
+        let neg: Vec<i32> = (k0..=top).filter(|&k| -pow10(k) >= self.lo).collect();
+        let pos: Vec<i32> = (k0..=top).filter(|&k| pow10(k) <= self.hi).collect();
+        let zero = self.lo <= 0.0 && self.hi >= 0.0;
+        let max_count = max_count.max(2);
+        let mut stride = 1i32;
+        let (n, p) = loop {
+            let side = |ks: &[i32]| -> Vec<i32> {
+                let Some(&t) = ks.last() else {
+                    return Vec::new();
+                };
+                ks.iter()
+                    .copied()
+                    .filter(|k| (t - k) % stride == 0)
+                    .collect()
+            };
+            let (n, p) = (side(&neg), side(&pos));
+            if n.len() + p.len() + usize::from(zero) <= max_count || stride > top - k0 {
+                break (n, p);
             }
+            stride = next_decade_stride(stride);
+        };
+        let mut values = Vec::new();
+        let mut labels = Vec::new();
+        for &k in n.iter().rev() {
+            values.push(-pow10(k));
+            labels.push(format!("-{}", format_power(1, k)));
         }
-        if self.lo <= 0.0 && self.hi >= 0.0 {
-            cands.push((0, 0));
+        // Zero, unless only the two ends fit.
+        if zero && n.len() + p.len() < max_count {
+            values.push(0.0);
+            labels.push("0".to_string());
         }
-        for k in k0..=top {
-            if pow10(k) <= self.hi {
-                cands.push((1, k));
-            }
+        for &k in &p {
+            values.push(pow10(k));
+            labels.push(format_power(1, k));
         }
-        if cands.len() < 2 {
+        if values.len() < 2 {
             return linear_ticks(self.lo, self.hi, max_count);
         }
-        let zero = cands.iter().position(|c| c.0 == 0).unwrap_or(0);
-        let idx: Vec<usize> = (0..cands.len()).collect();
-        let kept = thin(&idx, zero, max_count);
-        let value = |(s, k): (i8, i32)| f64::from(s) * pow10(k);
-        let label = |(s, k): (i8, i32)| match s {
-            0 => "0".to_string(),
-            1 => format_power(1, k),
-            _ => format!("-{}", format_power(1, k)),
-        };
-        Ticks {
-            values: kept.iter().map(|&i| value(cands[i])).collect(),
-            labels: kept.iter().map(|&i| label(cands[i])).collect(),
-        }
-    }
-}
-
-/// Keeps every `stride`-th item (stride from 1, 2, 5, 10, 20, …), counted from `anchor`, for
-/// the smallest stride that leaves at most `max_count` items.
-fn thin<T: Copy>(items: &[T], anchor: usize, max_count: usize) -> Vec<T> {
-    let mut stride = 1usize;
-    loop {
-        let kept: Vec<T> = items
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| i.abs_diff(anchor) % stride == 0)
-            .map(|(_, &t)| t)
-            .collect();
-        if kept.len() <= max_count.max(1) || stride > items.len() {
-            return kept;
-        }
-        stride = next_nice(stride);
+        Ticks { values, labels }
     }
 }
 
@@ -318,18 +313,6 @@ fn next_decade_stride(s: i32) -> i32 {
         1 => 2 * p,
         2 => 3 * p,
         3 | 4 => 5 * p,
-        _ => 10 * p,
-    }
-}
-
-fn next_nice(s: usize) -> usize {
-    let mut p = 1;
-    while p * 10 <= s {
-        p *= 10;
-    }
-    match s / p {
-        1 => 2 * p,
-        2..=4 => 5 * p,
         _ => 10 * p,
     }
 }
@@ -627,7 +610,12 @@ mod tests {
             a.ticks(10).labels,
             ["-1e3", "-100", "-10", "-1", "0", "1", "10", "100", "1e3", "1e4"]
         );
-        assert_eq!(a.ticks(5).labels, ["-1e3", "-10", "0", "10", "1e3"]);
+        assert_eq!(a.ticks(5).labels, ["-1e3", "-1", "0", "10", "1e4"]);
+        let v = ValueAxis::new(Scale::SymLog { linthresh: 1e-3 }, -10.0, 10.0).unwrap();
+        assert_eq!(v.ticks(6).labels, ["-10", "-0.01", "0", "0.01", "10"]);
+        assert_eq!(v.ticks(2).labels, ["-10", "10"]);
+        let one_sided = ValueAxis::new(Scale::SymLog { linthresh: 1.0 }, 0.0, 1e6).unwrap();
+        assert_eq!(one_sided.ticks(4).labels, ["0", "1", "1e3", "1e6"]);
         let t = a.ticks(4);
         assert!(
             t.labels.contains(&"0".to_string()) && t.values.len() <= 4,
