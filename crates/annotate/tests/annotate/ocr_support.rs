@@ -1,5 +1,6 @@
 //! Running Debian's `tesseract` on rendered images, as a person reading the picture would.
 
+use std::io::Write;
 use std::process::Command;
 
 use image::{imageops, RgbaImage};
@@ -7,12 +8,21 @@ use image::{imageops, RgbaImage};
 /// The install line CI needs for the OCR tests.
 pub const INSTALL: &str = "apt-get update && apt-get install -y tesseract-ocr";
 
-/// Whether `tesseract` runs; prints why the calling test is skipped when it does not.
+/// Whether `tesseract` runs; prints why the calling test is skipped when it does not. With
+/// `TETCLOUD_REQUIRE_OCR` set (CI, after installing it) a missing binary fails the test
+/// instead, so the OCR checks cannot silently stop running.
 pub fn available(test: &str) -> bool {
     match Command::new("tesseract").arg("--version").output() {
         Ok(out) if out.status.success() => true,
         _ => {
-            eprintln!("SKIPPED {test}: the `tesseract` binary is not installed ({INSTALL})");
+            let why = format!("the `tesseract` binary is not installed ({INSTALL})");
+            assert!(
+                std::env::var_os("TETCLOUD_REQUIRE_OCR").is_none(),
+                "{test}: TETCLOUD_REQUIRE_OCR is set but {why}"
+            );
+            // Straight to the standard error stream: the test harness captures `eprintln!`
+            // of passing tests, and a skip must be seen.
+            let _ = writeln!(std::io::stderr(), "SKIPPED {test}: {why}");
             false
         }
     }
