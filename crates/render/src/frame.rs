@@ -29,7 +29,10 @@ use crate::raster::{
     scan_cell, screen_bounds, CellSetup, Fragments, PixelRect, SetupError, TileScan, View,
     MAX_FACES,
 };
-use crate::runs::{scan_tet_direct, scan_tet_runs, LaneExclusion};
+use crate::runs::{
+    scan_tet_direct, scan_tet_direct_excluding, scan_tet_runs, scan_tet_runs_excluding,
+    LaneExclusion,
+};
 use crate::slicing::for_each_piece;
 use crate::surfaces::{Shader, Surfaces};
 use crate::transfer::{ColorMode, TransferFunction};
@@ -649,11 +652,11 @@ fn render_tile<M: ConvexCells + ?Sized>(
                         let runs = buf.runs_mut();
                         let b = band as u32;
                         let counts = if view.perspective {
-                            scan_tet_runs::<true>(
+                            scan_tet_runs_excluding::<true>(
                                 setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
                             )
                         } else {
-                            scan_tet_runs::<false>(
+                            scan_tet_runs_excluding::<false>(
                                 setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
                             )
                         };
@@ -662,11 +665,11 @@ fn render_tile<M: ConvexCells + ?Sized>(
                     } else {
                         let cm = tf.mode();
                         total += if view.perspective {
-                            scan_tet_direct::<true>(
+                            scan_tet_direct_excluding::<true>(
                                 setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
                             )
                         } else {
-                            scan_tet_direct::<false>(
+                            scan_tet_direct_excluding::<false>(
                                 setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
                             )
                         };

@@ -316,6 +316,50 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
     counts
 }
 
+/// [`scan_tet_runs`] for a cell holding contours, compiled on its own: inlined into the tile
+/// loop beside the cloud's own instances it was not optimized as well (the per-group closure
+/// stayed a call), which cost a third more instructions per group.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+pub(crate) fn scan_tet_runs_excluding<const PERSPECTIVE: bool>(
+    setup: &CellSetup,
+    tet: &SmallTet<'_>,
+    rect: PixelRect,
+    scan: &TileScan,
+    kern: &BandKernel,
+    band: u32,
+    below_end: f64,
+    runs: RunsMut<'_>,
+    exclude: LaneExclusion<'_>,
+    rest: &mut Fragments,
+) -> RunCounts {
+    scan_tet_runs::<PERSPECTIVE>(
+        setup, tet, rect, scan, kern, band, below_end, runs, exclude, rest,
+    )
+}
+
+/// [`scan_tet_direct`] for a cell holding contours, compiled on its own (see
+/// [`scan_tet_runs_excluding`]).
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+pub(crate) fn scan_tet_direct_excluding<const PERSPECTIVE: bool>(
+    setup: &CellSetup,
+    tet: &SmallTet<'_>,
+    rect: PixelRect,
+    scan: &TileScan,
+    kern: &BandKernel,
+    below_end: f64,
+    mode: ColorMode,
+    buf: &mut TileBuffer,
+    thr: f64,
+    exclude: LaneExclusion<'_>,
+    rest: &mut Fragments,
+) -> u64 {
+    scan_tet_direct::<PERSPECTIVE>(
+        setup, tet, rect, scan, kern, below_end, mode, buf, thr, exclude, rest,
+    )
+}
+
 /// Composites tetrahedron `tet` (whose values meet the grey band of `kern` only, and stay
 /// below its upper end) front to back into the live pixels of `rect` it covers, each pixel's
 /// piece integrated on its own: the mixture option's path (no depth runs), bitwise the
