@@ -63,6 +63,16 @@ pub(crate) struct RunsMut<'a> {
     pub limit: &'a [f64],
 }
 
+/// Everything of a [`TileBuffer`] a layer kernel writes: runs (band, depth, limit),
+/// colours and transmittances.
+pub(crate) struct PixelsMut<'a> {
+    pub band: &'a [u32],
+    pub depth: &'a mut [f64],
+    pub limit: &'a mut [f64],
+    pub color: &'a mut [[f64; 3]],
+    pub trans: &'a mut [[f64; 3]],
+}
+
 impl TileBuffer {
     pub fn new(n: usize) -> Self {
         let mut buf = Self {
@@ -116,6 +126,19 @@ impl TileBuffer {
             band: &self.run_band,
             depth: &mut self.run_depth,
             limit: &self.run_limit,
+        }
+    }
+
+    /// The pending runs, the colours and the transmittances at once, for a kernel that
+    /// composites surface layers between runs ([`crate::crossings`]).
+    #[inline]
+    pub fn pixels_mut(&mut self) -> PixelsMut<'_> {
+        PixelsMut {
+            band: &self.run_band,
+            depth: &mut self.run_depth,
+            limit: &mut self.run_limit,
+            color: &mut self.color,
+            trans: &mut self.trans,
         }
     }
 

@@ -19,6 +19,7 @@ use crate::camera::Camera;
 use crate::cells::CellField;
 use crate::cells::ConvexCells;
 use crate::composite::{Compositing, TileBuffer};
+use crate::crossings::{scan_tet_crossings, CrossingShade};
 use crate::fast::{scan_tent_depths, tent, Tent};
 use crate::integrate::{expm1_nonpositive, integrate_band, integrate_segment_with, BandKernel};
 use crate::layers::{
@@ -34,7 +35,7 @@ use crate::runs::{
     LaneExclusion,
 };
 use crate::slicing::for_each_piece;
-use crate::surfaces::{Shader, Surfaces};
+use crate::surfaces::{Shader, Surfaces, Transparency};
 use crate::transfer::{ColorMode, TransferFunction};
 
 /// Options of a frame.
@@ -648,7 +649,47 @@ fn render_tile<M: ConvexCells + ?Sized>(
                 if exclude.levels.len() <= 4 {
                     frags.count = 0;
                     let below = below_end[band];
-                    if fused {
+                    let contours = layers.surfaces.contours();
+                    let single = match exclude.levels {
+                        [_] => Some(
+                            &contours[layers
+                                .surfaces
+                                .levels()
+                                .partition_point(|&v| v < exclude.levels[0])],
+                        ),
+                        _ => None,
+                    };
+                    if let (true, Some(contour), Transparency::Opacity(alpha)) = (
+                        fused,
+                        single,
+                        single.map_or(Transparency::Glass(0.0), |c| c.transparency),
+                    ) {
+                        // One opaque or translucent contour: the crossings too are done in
+                        // lanes.
+                        let shade = CrossingShade {
+                            contour,
+                            t: 1.0 - alpha,
+                            near: cell.near(),
+                            normals: cell.normals(),
+                            gradient: cell.gradient(),
+                            lights: layers.shader.lights(),
+                        };
+                        let b = band as u32;
+                        let pixels = buf.pixels_mut();
+                        let counts = if view.perspective {
+                            scan_tet_crossings::<true>(
+                                setup, &tet, rect, scan, view, kern, b, below, &shade, thr, pixels,
+                                frags,
+                            )
+                        } else {
+                            scan_tet_crossings::<false>(
+                                setup, &tet, rect, scan, view, kern, b, below, &shade, thr, pixels,
+                                frags,
+                            )
+                        };
+                        total += counts.fragments;
+                        buf.live -= counts.terminated;
+                    } else if fused {
                         let runs = buf.runs_mut();
                         let b = band as u32;
                         let counts = if view.perspective {

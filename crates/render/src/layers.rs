@@ -416,6 +416,16 @@ impl LayerCell {
         &surfaces.levels()[self.first_level..self.last_level]
     }
 
+    /// The gradient interpolant `(p0, g(p0), M)`, if the vertex gradients give one.
+    pub fn normals(&self) -> Option<(DVec3, DVec3, DMat3)> {
+        self.normals
+    }
+
+    /// The cell's own gradient.
+    pub fn gradient(&self) -> DVec3 {
+        self.gradient
+    }
+
     /// See [`LayerCell::near`]'s field doc.
     pub fn near(&self) -> f64 {
         self.near

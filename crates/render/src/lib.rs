@@ -82,6 +82,7 @@
 pub mod camera;
 pub mod cells;
 pub mod composite;
+mod crossings;
 pub mod fast;
 pub mod frame;
 pub mod integrate;

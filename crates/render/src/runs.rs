@@ -49,6 +49,9 @@ pub(crate) struct TetGroup {
     pub len: V,
     pub f_in: V,
     pub f_out: V,
+    /// The lanes' pixel columns and their row.
+    pub x: V,
+    pub jf: f64,
 }
 
 /// Calls `visit` for every group of `rect`'s rows that the tetrahedron `tet` (of `setup`)
@@ -146,6 +149,8 @@ pub(crate) fn for_tet_groups<const PERSPECTIVE: bool>(
                     len,
                     f_in,
                     f_out,
+                    x,
+                    jf,
                 });
             }
         }
@@ -159,18 +164,18 @@ pub(crate) fn for_tet_groups<const PERSPECTIVE: bool>(
 /// fails where it does not, or where `f` reaches `hi`. `tb` is the cut's ray parameter, bit
 /// for bit for_each_piece's (only meaningful in `cut` lanes).
 #[derive(Clone, Copy)]
-struct BandCut {
-    inside: V,
-    cut: V,
-    rising: V,
-    falling: V,
-    handled: V,
-    tb: V,
+pub(crate) struct BandCut {
+    pub inside: V,
+    pub cut: V,
+    pub rising: V,
+    pub falling: V,
+    pub handled: V,
+    pub tb: V,
 }
 
 impl BandCut {
     #[inline(always)]
-    fn new(g: &TetGroup, lo: V, hi: V, below_end: V) -> Self {
+    pub fn new(g: &TetGroup, lo: V, hi: V, below_end: V) -> Self {
         let (f_lo, f_hi) = (g.f_in.fast_min(g.f_out), g.f_in.fast_max(g.f_out));
         let inside = f_lo.simd_ge(lo) & f_hi.simd_lt(hi);
         let gap = f_lo.simd_ge(below_end);
@@ -193,13 +198,13 @@ impl BandCut {
 
 /// Appends the covered lanes of `g` to `rest` for the general path.
 #[inline(always)]
-fn hand_back(g: &TetGroup, rest: &mut Fragments, n_rest: &mut usize) {
+pub(crate) fn hand_back(g: &TetGroup, rest: &mut Fragments, n_rest: &mut usize) {
     hand_back_lanes(g, g.covered_bits, rest, n_rest);
 }
 
 /// Appends the lanes of `g` set in `bits` to `rest` for the general path.
 #[inline(always)]
-fn hand_back_lanes(g: &TetGroup, bits: u32, rest: &mut Fragments, n_rest: &mut usize) {
+pub(crate) fn hand_back_lanes(g: &TetGroup, bits: u32, rest: &mut Fragments, n_rest: &mut usize) {
     let (len, f_in, f_out) = (g.len.to_array(), g.f_in.to_array(), g.f_out.to_array());
     for l in 0..LANES {
         if bits & (1 << l) != 0 {
@@ -511,7 +516,7 @@ pub(crate) fn add_to_runs(
 
 /// `LANES` values of `v` from `base`.
 #[inline(always)]
-fn lanes(v: &[f64], base: usize) -> [f64; LANES] {
+pub(crate) fn lanes(v: &[f64], base: usize) -> [f64; LANES] {
     let mut out = [0.0; LANES];
     out.copy_from_slice(&v[base..base + LANES]);
     out
@@ -519,7 +524,7 @@ fn lanes(v: &[f64], base: usize) -> [f64; LANES] {
 
 /// [`BandKernel::depth`] on lanes, with the same operations in the same order.
 #[derive(Clone, Copy)]
-struct DepthKernel {
+pub(crate) struct DepthKernel {
     density_lo: V,
     density_step: V,
     range_lo: V,
@@ -528,7 +533,7 @@ struct DepthKernel {
 }
 
 impl DepthKernel {
-    fn new(kern: &BandKernel) -> Self {
+    pub fn new(kern: &BandKernel) -> Self {
         let c = kern.depth_constants();
         Self {
             density_lo: V::splat(c.density_lo),
@@ -540,7 +545,7 @@ impl DepthKernel {
     }
 
     #[inline(always)]
-    fn depth(&self, length: V, f_a: V, f_b: V) -> V {
+    pub fn depth(&self, length: V, f_a: V, f_b: V) -> V {
         let rho_mean = self.density_lo
             + self.density_step * ((V::splat(0.5) * (f_a + f_b) - self.range_lo) * self.inv_width);
         // `max(0)` maps NaN to 0, as f64::max does.

@@ -353,38 +353,31 @@ impl Surfaces {
     }
 }
 
-/// A light prepared for shading: `L` (unit, towards the light) and its colour.
-#[derive(Clone, Copy, Debug)]
-struct PreparedLight {
-    to_light: DVec3,
-    color: [f64; 3],
-}
-
 /// Shades contour layers for one frame.
 #[derive(Clone, Debug)]
 pub(crate) struct Shader {
-    lights: Vec<PreparedLight>,
+    /// `L` (unit, towards the light) and the colour of each light.
+    lights: Vec<(DVec3, [f64; 3])>,
 }
 
 impl Shader {
     /// The frame's lights, or the head light (along `forward`) when there are none.
     pub fn new(surfaces: &Surfaces, forward: DVec3) -> Self {
         let lights = if surfaces.lights.is_empty() {
-            vec![PreparedLight {
-                to_light: -forward,
-                color: [1.0; 3],
-            }]
+            vec![(-forward, [1.0; 3])]
         } else {
             surfaces
                 .lights
                 .iter()
-                .map(|l| PreparedLight {
-                    to_light: -l.direction.normalize(),
-                    color: l.color,
-                })
+                .map(|l| (-l.direction.normalize(), l.color))
                 .collect()
         };
         Self { lights }
+    }
+
+    /// The lights as (unit vector towards the light, colour).
+    pub fn lights(&self) -> &[(DVec3, [f64; 3])] {
+        &self.lights
     }
 
     /// The layer of a surface of colour `color` with the given coefficients at a point whose
@@ -395,9 +388,9 @@ impl Shader {
         let a = 1.0 - t;
         let mut diffuse = [0.0f64; 3];
         let mut specular = [0.0f64; 3];
-        for l in &self.lights {
-            let nl = n.dot(l.to_light).max(0.0);
-            let h = (l.to_light + v).normalize_or_zero();
+        for &(to_light, color) in &self.lights {
+            let nl = n.dot(to_light).max(0.0);
+            let h = (to_light + v).normalize_or_zero();
             let nh = n.dot(h).max(0.0);
             let spec = if s.ks > 0.0 && nh > 0.0 {
                 // Integer exponents (the usual ones) by repeated squaring: a few multiplies
@@ -412,8 +405,8 @@ impl Shader {
                 0.0
             };
             for c in 0..3 {
-                diffuse[c] += s.kd * nl * l.color[c];
-                specular[c] += spec * l.color[c];
+                diffuse[c] += s.kd * nl * color[c];
+                specular[c] += spec * color[c];
             }
         }
         Segment {

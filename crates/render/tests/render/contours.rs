@@ -640,3 +640,95 @@ fn samples_average_stratified_rays() {
         assert!(fractional > 20, "{fractional} edge pixels");
     }
 }
+
+/// The lane-parallel crossings (one translucent contour per cell inside one grey band, front
+/// to back with depth runs) against the independent marcher, with two lights, in perspective
+/// and orthographic views; and the same scene back to front (the per-pixel path) against it.
+#[test]
+fn lane_crossings_match_the_marcher() {
+    use crate::support::{march_surfaces, RefSurfaces, TetLocator};
+    let mesh = delaunay_cube(400, 29);
+    let a = DVec3::new(-0.35, 0.25, 0.4);
+    let values: Vec<f64> = mesh.points.iter().map(|&p| 0.5 + a.dot(p)).collect();
+    let gradients = vec![a; mesh.points.len()];
+    let tf = TransferFunction::new(
+        vec![tetcloud_render::Band::new(
+            [-1.0, 2.0],
+            [0.9, 0.6, 0.3],
+            [0.3, 0.9],
+        )],
+        1.2,
+        tetcloud_render::ColorMode::Constant,
+    )
+    .unwrap();
+    let mut first = Contour::new(0.3, [0.5, 0.8, 1.0], Transparency::Opacity(0.35));
+    (first.ks, first.shininess) = (0.5, 24.0);
+    let mut second = Contour::new(0.7, [1.0, 0.6, 0.5], Transparency::Opacity(0.6));
+    (second.ks, second.shininess) = (0.3, 7.5); // not an integer: powf per lane
+    let lights = vec![
+        tetcloud_render::Light {
+            direction: DVec3::new(-1.0, -0.3, -1.2),
+            color: [0.9, 0.9, 0.8],
+        },
+        tetcloud_render::Light {
+            direction: DVec3::new(0.5, 1.0, 0.1),
+            color: [0.2, 0.25, 0.4],
+        },
+    ];
+    let surfaces = Surfaces::new(vec![first, second], lights.clone(), vec![], [0.0, 1.0]).unwrap();
+    for (fov, eye) in [
+        (Some(36.0), DVec3::new(2.7, -2.9, 1.7)),
+        (None, DVec3::new(-2.2, 1.4, 3.1)),
+    ] {
+        let cam = RefCamera {
+            eye,
+            target: DVec3::ZERO,
+            up: DVec3::Z,
+            fov_y: fov,
+            ortho_height: 2.9,
+            width: 40,
+            height: 32,
+        };
+        let grad = move |_x: DVec3| a;
+        let refs = RefSurfaces {
+            contours: surfaces.contours(),
+            lights: &lights,
+            clips: &[],
+            gradient: &grad,
+            forward: (cam.target - cam.eye).normalize(),
+        };
+        for compositing in [Compositing::FrontToBack, Compositing::BackToFront] {
+            let opts = RenderOptions {
+                termination: 0.0,
+                compositing,
+                ..RenderOptions::default()
+            };
+            let img = draw(
+                &mesh,
+                &values,
+                Some(&gradients),
+                &cam,
+                &tf,
+                &surfaces,
+                &opts,
+            );
+            let mut loc = TetLocator::new(&mesh, &values);
+            let mut worst = 0.0f64;
+            for j in 0..cam.height {
+                for i in 0..cam.width {
+                    let (o, d) = cam.ray(i, j);
+                    let (c, t) = march_surfaces(&mut loc, &tf, &refs, o, d, 4e-4);
+                    let got = img.color(i, j);
+                    for k in 0..3 {
+                        worst = worst.max((got[k] - c[k]).abs());
+                    }
+                    worst = worst.max((img.alpha(i, j) - (1.0 - (t[0] + t[1] + t[2]) / 3.0)).abs());
+                }
+            }
+            // Measured: 8.1e-9 perspective, 3.4e-9 orthographic, both directions (the marcher's
+            // midpoint rule is second order on this smooth, break-free band).
+            eprintln!("lane crossings vs marcher, {fov:?} {compositing:?}: {worst:.2e}");
+            assert!(worst < 1e-7, "{fov:?} {compositing:?}: {worst:e}");
+        }
+    }
+}
