@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod input;
+pub mod memory;
 mod mesh_cmd;
 pub mod progress;
 mod render_cmd;
@@ -23,7 +24,7 @@ struct Cli {
 enum Command {
     /// Tetrahedralize a point cloud (3D Delaunay) and write the mesh (.vtu or .vtk).
     Mesh(mesh_cmd::MeshArgs),
-    /// Render a point cloud or mesh to PNG and/or EXR.
+    /// Render a point cloud (CSV) to PNG and/or EXR.
     Render(render_cmd::RenderArgs),
 }
 

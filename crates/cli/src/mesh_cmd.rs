@@ -33,6 +33,8 @@ pub struct MeshArgs {
 pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
     if let Some(out) = &args.output {
         crate::input::check_output_extension(out, &["vtu", "vtk"])?;
+        tetcloud_io::check_writable(out)
+            .with_context(|| format!("cannot write {}", out.display()))?;
     }
     let t_load = Instant::now();
     let mut cloud = load_points(&args.input)?;
@@ -48,7 +50,7 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
         .with_context(|| format!("cannot tetrahedralize {}", args.input.path.display()))?;
     bar.finish();
     eprintln!(
-        "{} points -> {} tetrahedra ({} on the hull)",
+        "{} points -> {} tetrahedra, {} hull faces",
         tri.mesh.num_vertices(),
         tri.mesh.num_tets(),
         tri.mesh

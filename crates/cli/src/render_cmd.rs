@@ -4,11 +4,17 @@
 //! renderer's projection, culling, scan conversion, integration and compositing; loading,
 //! tetrahedralization and the view-independent order setup (circumspheres) are timed
 //! separately.
+//!
+//! Before any slow step the command checks what it can: output names and directories
+//! (writable), the scene file's data-independent values, and the image's memory against what
+//! the machine has ([`crate::memory`]). After rendering it encodes every output and then
+//! writes them all or none (`tetcloud_io::atomic_write_all`). Scene features the renderer
+//! does not draw yet (contours, lights, clip planes, more than one sample per pixel) are
+//! parsed and checked, and named in one warning.
 
-use crate::scene;
+use crate::{memory, scene};
 
-use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Context;
@@ -25,8 +31,9 @@ use crate::input::{check_output_extension, load_points, InputArgs};
 pub struct RenderArgs {
     #[command(flatten)]
     pub input: InputArgs,
-    /// Scene file (TOML): camera, cloud bands, background. Without it the camera frames the
-    /// data and the transfer function is built from the value distribution.
+    /// Scene file (TOML): camera, cloud bands, contours, lights, clip planes, background.
+    /// Without it the camera frames the data and the transfer function is built from the
+    /// value distribution.
     #[arg(long, value_name = "SCENE.toml")]
     pub scene: Option<PathBuf>,
     /// PNG output (composited over the background, sRGB).
@@ -35,9 +42,13 @@ pub struct RenderArgs {
     /// EXR output (linear premultiplied RGBA, 32-bit float).
     #[arg(long, value_name = "OUT.exr")]
     pub exr: Option<PathBuf>,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N")]
+    /// Worker threads, at least 1 (default: one per core).
+    #[arg(long, value_name = "N", value_parser = parse_threads)]
     pub threads: Option<usize>,
+    /// Sub-pixel samples per axis, 1 to 16 (N×N rays per pixel); overrides the scene's
+    /// `[camera] samples`.
+    #[arg(long, value_name = "N", value_parser = parse_samples)]
+    pub samples: Option<u32>,
     /// Print the time of each phase; the `render:` line is the frame itself.
     #[arg(long)]
     pub timings: bool,
@@ -46,6 +57,25 @@ pub struct RenderArgs {
     /// others are exact. On the paper's scene: RMSE 0.8/255, at most 10/255 (README).
     #[arg(long)]
     pub fast: bool,
+}
+
+fn parse_threads(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!(
+            "expected a number of worker threads of at least 1, found {s:?} (leave out --threads to use every core)"
+        )),
+    }
+}
+
+fn parse_samples(s: &str) -> Result<u32, String> {
+    let n: i64 = s.parse().map_err(|_| {
+        format!(
+            "expected an integer from 1 to {}, found {s:?}",
+            scene::MAX_SAMPLES
+        )
+    })?;
+    scene::check_samples(n)
 }
 
 /// A tile progress bar, shown only for big frames on a terminal.
@@ -59,28 +89,71 @@ impl tetcloud_render::Progress for TileBar {
 
 /// Runs `tetcloud render`.
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
-    if let Some(p) = &args.output {
-        check_output_extension(p, &["png"])?;
-    }
-    if let Some(p) = &args.exr {
-        check_output_extension(p, &["exr"])?;
-    }
+    // Everything that can be checked before the slow steps is: outputs, scene, memory.
     if args.output.is_none() && args.exr.is_none() {
         anyhow::bail!("nothing to write: give -o OUT.png and/or --exr OUT.exr");
     }
-    // Parse the scene before the slow steps, so a typo fails fast.
+    for (p, ext) in [(&args.output, "png"), (&args.exr, "exr")] {
+        if let Some(p) = p {
+            check_output_extension(p, &[ext])?;
+            tetcloud_io::check_writable(p)
+                .with_context(|| format!("cannot write {}", p.display()))?;
+        }
+    }
     let scene_file = match &args.scene {
         Some(p) => scene::load(p)?,
         None => scene::SceneFile::default(),
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .context("cannot start worker threads")?;
-    pool.install(|| run_in_pool(args, &scene_file))
+    if let Some(p) = &args.scene {
+        scene_file
+            .check()
+            .with_context(|| format!("in scene file {}", p.display()))?;
+    }
+    let samples = match args.samples {
+        Some(n) => n,
+        None => scene_file.samples()?,
+    };
+    let (width, height) = scene_file.image_size();
+    memory::check_image_memory(
+        width,
+        height,
+        samples,
+        (args.output.is_some(), args.exr.is_some()),
+        memory::available_bytes(),
+    )?;
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = args.threads {
+        pool = pool.num_threads(n);
+    }
+    let pool = pool.build().context("cannot start worker threads")?;
+    pool.install(|| run_in_pool(args, &scene_file, samples))
 }
 
-fn run_in_pool(args: &RenderArgs, scene_file: &scene::SceneFile) -> anyhow::Result<()> {
+/// One warning naming what the scene asks for that this version does not render yet.
+fn not_rendered_yet(scene: &scene::Scene) -> Option<String> {
+    let count = |n: usize, what: &str| (n > 0).then(|| format!("{n} {what}"));
+    let parts: Vec<String> = [
+        count(scene.contours.len(), "[[contour]]"),
+        count(scene.lights.len(), "[[light]]"),
+        count(scene.clips.len(), "[[clip]]"),
+        (scene.samples > 1).then(|| format!("samples = {}", scene.samples)),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    (!parts.is_empty()).then(|| {
+        format!(
+            "warning: not rendered yet by this version (the image has the cloud only, one ray per pixel): {}",
+            parts.join(", ")
+        )
+    })
+}
+
+fn run_in_pool(
+    args: &RenderArgs,
+    scene_file: &scene::SceneFile,
+    samples: u32,
+) -> anyhow::Result<()> {
     let t = Instant::now();
     let cloud = load_points(&args.input)?;
     let load_s = t.elapsed().as_secs_f64();
@@ -101,16 +174,22 @@ fn run_in_pool(args: &RenderArgs, scene_file: &scene::SceneFile) -> anyhow::Resu
         lo = lo.min(p);
         hi = hi.max(p);
     }
-    let scene = scene_file.resolve(&scene::DataSummary {
-        lo,
-        hi,
-        values: &values,
-    })?;
-    if scene.ignored_contours + scene.ignored_lights > 0 {
-        eprintln!(
-            "warning: {} [[contour]] and {} [[light]] entries ignored: contour surfaces are not rendered yet",
-            scene.ignored_contours, scene.ignored_lights
-        );
+    let mut scene = scene_file
+        .resolve(&scene::DataSummary {
+            lo,
+            hi,
+            values: &values,
+        })
+        .with_context(|| match &args.scene {
+            Some(p) => format!("in scene file {}", p.display()),
+            None => "in the default scene".to_string(),
+        })?;
+    scene.samples = samples;
+    for w in &scene.warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(w) = not_rendered_yet(&scene) {
+        eprintln!("{w}");
     }
 
     let t = Instant::now();
@@ -193,21 +272,22 @@ fn run_in_pool(args: &RenderArgs, scene_file: &scene::SceneFile) -> anyhow::Resu
     Ok(())
 }
 
+/// Encodes every requested output, then writes them all or none.
 fn write_outputs(
     args: &RenderArgs,
     image: &Image,
     bg: &tetcloud_render::Background,
 ) -> anyhow::Result<()> {
+    let mut files: Vec<(&Path, Vec<u8>)> = Vec::new();
     if let Some(p) = &args.output {
-        let bytes = image.to_png_bytes(bg).context("cannot encode the PNG")?;
-        tetcloud_io::atomic_write(p, |w: &mut dyn Write| w.write_all(&bytes))
-            .with_context(|| format!("cannot write {}", p.display()))?;
-        eprintln!("wrote {}", p.display());
+        files.push((p, image.to_png_bytes(bg).context("cannot encode the PNG")?));
     }
     if let Some(p) = &args.exr {
-        let bytes = image.to_exr_bytes().context("cannot encode the EXR")?;
-        tetcloud_io::atomic_write(p, |w: &mut dyn Write| w.write_all(&bytes))
-            .with_context(|| format!("cannot write {}", p.display()))?;
+        files.push((p, image.to_exr_bytes().context("cannot encode the EXR")?));
+    }
+    let refs: Vec<(&Path, &[u8])> = files.iter().map(|(p, b)| (*p, b.as_slice())).collect();
+    tetcloud_io::atomic_write_all(&refs)?;
+    for (p, _) in &files {
         eprintln!("wrote {}", p.display());
     }
     Ok(())

@@ -2,10 +2,30 @@
 //!
 //! Parsing is two steps: `serde` + `toml` read the file into plain structs that refuse unknown
 //! keys (so a typo is an error naming the key, with line and column), then [`SceneFile::resolve`]
-//! checks the values and turns strings into the renderer's enums, with errors naming the key
-//! and what was expected. Missing sections fall back to defaults computed from the data:
-//! a camera framing the bounding box and a transfer function built from the value
-//! distribution.
+//! checks every value and turns it into the renderer's types or into the plain specs below
+//! ([`ContourSpec`], [`LightSpec`], [`ClipSpec`]), with errors naming the key (`contour[0].ka`,
+//! counting from 0) and what was expected. Every key either takes effect or is an error.
+//! Missing sections fall back to defaults computed from the data: a camera framing the
+//! bounding box and a transfer function built from the value distribution.
+//!
+//! Rules beyond DESIGN.md's format:
+//!
+//! * `[cloud] mode` is `"constant"` or `"mixture"`. A band's `color_hi` (the colour at `f_hi`)
+//!   only exists in mixture mode, so a band with `color_hi` implies `mode = "mixture"` when
+//!   `mode` is not given, and is an error with `mode = "constant"`. Without bands, `mode`
+//!   picks the default transfer function's colouring (constant: each band the mean of its
+//!   ends' colours; without `mode`: [`DEFAULT_COLOR_MODE`]).
+//! * Band ranges must be finite and narrower than the largest `f64` (`hi − lo` finite).
+//! * `[[contour]]`: `value` and `color` are required; `opacity` (in `[0, 1]`) and `glass`
+//!   (`κ ≥ 0`) exclude each other, and a contour with neither is opaque (`opacity = 1`);
+//!   `ka`, `kd`, `ks` (≥ 0) and `shininess` (> 0) default to [`ContourSpec::DEFAULT_KA`] and
+//!   its siblings (DESIGN.md's example). A value outside the data's range is a warning
+//!   ([`Scene::warnings`]): that surface would not appear.
+//! * `[[light]]`: `direction` (finite, non-zero; where the light travels) is required, `color`
+//!   defaults to white. `[[clip]]`: `point` and `normal` (finite, non-zero) are required, `cap`
+//!   defaults to `false`. Directions and normals are stored normalized.
+//! * `[camera] samples = N`: N×N sub-pixel samples, an integer from 1 to [`MAX_SAMPLES`];
+//!   default 1.
 
 use std::path::Path;
 
@@ -16,6 +36,15 @@ use tetcloud_render::{
     Background, Band, Camera, ColorMode, Projection, TransferError, TransferFunction,
 };
 
+/// The largest `samples` (per axis): 16² = 256 rays per pixel.
+pub const MAX_SAMPLES: u32 = 16;
+
+/// Image width when the scene gives none.
+pub const DEFAULT_WIDTH: u32 = 512;
+
+/// The colour mode of the default transfer function when `[cloud] mode` is not given.
+pub const DEFAULT_COLOR_MODE: ColorMode = ColorMode::Mixture;
+
 /// The file as written.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -24,10 +53,12 @@ pub struct SceneFile {
     pub camera: Option<CameraSection>,
     /// `[cloud]`.
     pub cloud: Option<CloudSection>,
-    /// `[[contour]]` (parsed for forward compatibility; not rendered by this version).
-    pub contour: Option<Vec<toml::Table>>,
-    /// `[[light]]` (used by contour shading).
-    pub light: Option<Vec<toml::Table>>,
+    /// `[[contour]]`.
+    pub contour: Option<Vec<ContourSection>>,
+    /// `[[light]]`.
+    pub light: Option<Vec<LightSection>>,
+    /// `[[clip]]`.
+    pub clip: Option<Vec<ClipSection>>,
     /// `[background]`.
     pub background: Option<BackgroundSection>,
 }
@@ -50,6 +81,8 @@ pub struct CameraSection {
     pub width: Option<u32>,
     /// Image height.
     pub height: Option<u32>,
+    /// Sub-pixel samples per axis (signed, so a negative number gets this module's message).
+    pub samples: Option<i64>,
 }
 
 /// `[cloud]`.
@@ -58,20 +91,29 @@ pub struct CameraSection {
 pub struct CloudSection {
     /// Density scale per world unit.
     pub density_scale: Option<f64>,
-    /// `"constant"` (default) or `"mixture"`.
+    /// `"constant"` or `"mixture"`.
     pub mode: Option<ModeName>,
     /// `[[cloud.band]]`.
     pub band: Option<Vec<BandSection>>,
 }
 
 /// Colour mode names.
-#[derive(Debug, Clone, Copy, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModeName {
     /// Constant colour per band.
     Constant,
     /// Colour interpolated across a band.
     Mixture,
+}
+
+impl From<ModeName> for ColorMode {
+    fn from(m: ModeName) -> Self {
+        match m {
+            ModeName::Constant => ColorMode::Constant,
+            ModeName::Mixture => ColorMode::Mixture,
+        }
+    }
 }
 
 /// `[[cloud.band]]`.
@@ -88,6 +130,50 @@ pub struct BandSection {
     pub density: [f64; 2],
     /// Per-channel extinction.
     pub sigma: Option<[f64; 3]>,
+}
+
+/// `[[contour]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContourSection {
+    /// The isovalue.
+    pub value: f64,
+    /// Linear RGB.
+    pub color: [f64; 3],
+    /// Constant opacity in `[0, 1]`.
+    pub opacity: Option<f64>,
+    /// Glass absorption `κ ≥ 0`.
+    pub glass: Option<f64>,
+    /// Ambient coefficient.
+    pub ka: Option<f64>,
+    /// Diffuse coefficient.
+    pub kd: Option<f64>,
+    /// Specular coefficient.
+    pub ks: Option<f64>,
+    /// Specular exponent.
+    pub shininess: Option<f64>,
+}
+
+/// `[[light]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightSection {
+    /// The direction the light travels.
+    pub direction: [f64; 3],
+    /// Linear RGB.
+    pub color: Option<[f64; 3]>,
+}
+
+/// `[[clip]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClipSection {
+    /// A point on the plane.
+    pub point: [f64; 3],
+    /// The kept side: `(x − point)·normal ≥ 0`.
+    pub normal: [f64; 3],
+    /// Paint the cut face.
+    pub cap: Option<bool>,
 }
 
 /// `[background]`.
@@ -111,6 +197,65 @@ pub struct DataSummary<'a> {
     pub values: &'a [f64],
 }
 
+/// How a contour surface lets light through (DESIGN.md "Contour surfaces").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SurfaceKind {
+    /// Constant opacity `α` in `[0, 1]`: `T = 1 − α`.
+    Opacity(f64),
+    /// Glass with absorption `κ ≥ 0`: `T = exp(−κ/|V·N|)`.
+    Glass(f64),
+}
+
+/// A validated `[[contour]]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContourSpec {
+    /// The isovalue.
+    pub value: f64,
+    /// Linear RGB, finite and non-negative.
+    pub color: [f64; 3],
+    /// Opacity or glass.
+    pub surface: SurfaceKind,
+    /// Ambient coefficient, ≥ 0.
+    pub ka: f64,
+    /// Diffuse coefficient, ≥ 0.
+    pub kd: f64,
+    /// Specular coefficient, ≥ 0.
+    pub ks: f64,
+    /// Specular exponent, > 0.
+    pub shininess: f64,
+}
+
+impl ContourSpec {
+    /// `ka` when not given.
+    pub const DEFAULT_KA: f64 = 0.1;
+    /// `kd` when not given.
+    pub const DEFAULT_KD: f64 = 0.7;
+    /// `ks` when not given.
+    pub const DEFAULT_KS: f64 = 0.4;
+    /// `shininess` when not given.
+    pub const DEFAULT_SHININESS: f64 = 40.0;
+}
+
+/// A validated `[[light]]`: a light at infinity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightSpec {
+    /// The unit direction the light travels (`L = −direction` points to the light).
+    pub direction: DVec3,
+    /// Linear RGB, finite and non-negative.
+    pub color: [f64; 3],
+}
+
+/// A validated `[[clip]]`: the half-space `(x − point)·normal ≥ 0` is kept.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClipSpec {
+    /// A point on the plane.
+    pub point: DVec3,
+    /// Unit normal towards the kept side.
+    pub normal: DVec3,
+    /// Whether the cut face is painted opaque with the colour of `f` there.
+    pub cap: bool,
+}
+
 /// A resolved scene.
 #[derive(Clone, Debug)]
 pub struct Scene {
@@ -120,13 +265,23 @@ pub struct Scene {
     pub transfer: TransferFunction,
     /// The PNG background.
     pub background: Background,
-    /// Number of `[[contour]]` entries that were ignored.
-    pub ignored_contours: usize,
-    /// Number of `[[light]]` entries (they only light contours).
-    pub ignored_lights: usize,
+    /// Contour surfaces, in file order.
+    pub contours: Vec<ContourSpec>,
+    /// Lights at infinity, in file order.
+    pub lights: Vec<LightSpec>,
+    /// Clip planes, in file order.
+    pub clips: Vec<ClipSpec>,
+    /// Sub-pixel samples per axis (1 to [`MAX_SAMPLES`]).
+    pub samples: u32,
+    /// Things that are valid but probably not what was meant (e.g. a contour value outside
+    /// the data's range), one sentence each, for the caller to print.
+    pub warnings: Vec<String>,
 }
 
 /// Reads and parses a scene file.
+///
+/// # Errors
+/// When the file cannot be read or is not a valid scene (unknown key, wrong type).
 pub fn load(path: &Path) -> anyhow::Result<SceneFile> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read scene file {}", path.display()))?;
@@ -134,6 +289,9 @@ pub fn load(path: &Path) -> anyhow::Result<SceneFile> {
 }
 
 /// Parses scene text.
+///
+/// # Errors
+/// The TOML error, naming the key, line and column.
 pub fn parse(text: &str) -> anyhow::Result<SceneFile> {
     Ok(toml::from_str(text)?)
 }
@@ -142,9 +300,155 @@ fn vec3(v: [f64; 3]) -> DVec3 {
     DVec3::from_array(v)
 }
 
+/// `c` if it is three finite non-negative numbers.
+fn color3(key: &str, c: [f64; 3]) -> anyhow::Result<[f64; 3]> {
+    if c.iter().any(|x| !x.is_finite() || *x < 0.0) {
+        bail!("{key}: expected three finite non-negative numbers, found {c:?}");
+    }
+    Ok(c)
+}
+
+/// `x` if it is finite and at least 0.
+fn non_negative(key: &str, x: f64) -> anyhow::Result<f64> {
+    if !(x.is_finite() && x >= 0.0) {
+        bail!("{key}: expected a finite number ≥ 0, found {x:?}");
+    }
+    Ok(x)
+}
+
+/// `v` normalized, if it is finite and not zero.
+fn direction(key: &str, v: [f64; 3]) -> anyhow::Result<DVec3> {
+    match vec3(v).try_normalize() {
+        Some(d) if vec3(v).is_finite() => Ok(d),
+        _ => bail!("{key}: expected a finite non-zero vector, found {v:?}"),
+    }
+}
+
+fn point3(key: &str, v: [f64; 3]) -> anyhow::Result<DVec3> {
+    if !vec3(v).is_finite() {
+        bail!("{key}: expected three finite numbers, found {v:?}");
+    }
+    Ok(vec3(v))
+}
+
 impl SceneFile {
+    /// The image size in pixels: `[camera] width` (default [`DEFAULT_WIDTH`]) and `height`
+    /// (default: the width). Known before the data is loaded.
+    #[must_use]
+    pub fn image_size(&self) -> (u32, u32) {
+        let cam = self.camera.as_ref();
+        let width = cam.and_then(|c| c.width).unwrap_or(DEFAULT_WIDTH);
+        (width, cam.and_then(|c| c.height).unwrap_or(width))
+    }
+
+    /// `[camera] samples`, checked: 1 when not given.
+    ///
+    /// # Errors
+    /// When it is not an integer from 1 to [`MAX_SAMPLES`].
+    pub fn samples(&self) -> anyhow::Result<u32> {
+        match self.camera.as_ref().and_then(|c| c.samples) {
+            None => Ok(1),
+            Some(n) => check_samples(n).map_err(|e| anyhow::anyhow!("camera.samples: {e}")),
+        }
+    }
+
+    /// Checks every value that does not depend on the data (all but the camera's framing
+    /// and the default transfer function), so that a mistake is reported before the slow
+    /// steps; [`SceneFile::resolve`] checks them again along with the rest.
+    ///
+    /// # Errors
+    /// The first invalid value, naming its key and what was expected.
+    pub fn check(&self) -> anyhow::Result<()> {
+        if self.cloud.as_ref().is_some_and(|c| c.band.is_some()) {
+            self.resolve_transfer(&DataSummary {
+                lo: DVec3::ZERO,
+                hi: DVec3::ONE,
+                values: &[],
+            })?;
+        }
+        self.resolve_background()?;
+        self.resolve_surfaces()?;
+        self.samples()?;
+        Ok(())
+    }
+
     /// Checks the values and fills in defaults from the data.
+    ///
+    /// # Errors
+    /// The first invalid value, naming its key and what was expected.
     pub fn resolve(&self, data: &DataSummary<'_>) -> anyhow::Result<Scene> {
+        let camera = self.resolve_camera(data)?;
+        let transfer = self.resolve_transfer(data)?;
+        let background = self.resolve_background()?;
+        let (contours, lights, clips) = self.resolve_surfaces()?;
+        let samples = self.samples()?;
+        let mut warnings = Vec::new();
+        let (min, max) = data
+            .values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        for (k, c) in contours.iter().enumerate() {
+            if min <= max && !(min..=max).contains(&c.value) {
+                warnings.push(format!(
+                    "contour[{k}].value = {:?} is outside the data's values [{min:?}, {max:?}]: that surface will not appear",
+                    c.value
+                ));
+            }
+        }
+        Ok(Scene {
+            camera,
+            transfer,
+            background,
+            contours,
+            lights,
+            clips,
+            samples,
+            warnings,
+        })
+    }
+
+    /// Contours, lights and clip planes, checked.
+    fn resolve_surfaces(
+        &self,
+    ) -> anyhow::Result<(Vec<ContourSpec>, Vec<LightSpec>, Vec<ClipSpec>)> {
+        let contours = self
+            .contour
+            .iter()
+            .flatten()
+            .enumerate()
+            .map(|(k, c)| resolve_contour(k, c))
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        let lights = self
+            .light
+            .iter()
+            .flatten()
+            .enumerate()
+            .map(|(k, l)| {
+                Ok(LightSpec {
+                    direction: direction(&format!("light[{k}].direction"), l.direction)?,
+                    color: color3(&format!("light[{k}].color"), l.color.unwrap_or([1.0; 3]))?,
+                })
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        let clips = self
+            .clip
+            .iter()
+            .flatten()
+            .enumerate()
+            .map(|(k, c)| {
+                Ok(ClipSpec {
+                    point: point3(&format!("clip[{k}].point"), c.point)?,
+                    normal: direction(&format!("clip[{k}].normal"), c.normal)?,
+                    cap: c.cap.unwrap_or(false),
+                })
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        Ok((contours, lights, clips))
+    }
+
+    fn resolve_camera(&self, data: &DataSummary<'_>) -> anyhow::Result<Camera> {
         let cam = self.camera.as_ref();
         let get = |f: fn(&CameraSection) -> Option<[f64; 3]>| cam.and_then(f).map(vec3);
         let (centre, radius) = (
@@ -153,8 +457,7 @@ impl SceneFile {
         );
         let target = get(|c| c.target).unwrap_or(centre);
         let up = get(|c| c.up).unwrap_or(DVec3::Z);
-        let (fov, ortho) = (cam.and_then(|c| c.fov_y), cam.and_then(|c| c.ortho_height));
-        let projection = match (fov, ortho) {
+        let projection = match (cam.and_then(|c| c.fov_y), cam.and_then(|c| c.ortho_height)) {
             (Some(_), Some(_)) => bail!(
                 "camera: give either fov_y (perspective) or ortho_height (orthographic), not both"
             ),
@@ -163,8 +466,7 @@ impl SceneFile {
                 fov_y_degrees: f.unwrap_or(30.0),
             },
         };
-        let width = cam.and_then(|c| c.width).unwrap_or(512);
-        let height = cam.and_then(|c| c.height).unwrap_or(width);
+        let (width, height) = self.image_size();
         let eye = get(|c| c.eye).unwrap_or_else(|| {
             // A three-quarter view from the front, slightly above, just far enough that the
             // bounding box's corners fit the view with a 6% margin (the bounding sphere
@@ -183,95 +485,172 @@ impl SceneFile {
             };
             target + dir * distance
         });
-        let projection = match (projection, ortho) {
-            (Projection::Orthographic { .. }, None) | (Projection::Perspective { .. }, _) => {
-                projection
-            }
-            (Projection::Orthographic { height }, Some(_)) => Projection::Orthographic { height },
-        };
-        let camera = Camera::new(eye, target, up, projection, width, height)
-            .context("camera: invalid settings")?;
+        Camera::new(eye, target, up, projection, width, height).context("camera: invalid settings")
+    }
 
-        let transfer = match self.cloud.as_ref().and_then(|c| c.band.as_ref()) {
-            Some(bands) => {
-                let cloud = self.cloud.as_ref();
-                let bands: Vec<Band> = bands
-                    .iter()
-                    .map(|b| Band {
-                        range: b.range,
-                        color: b.color,
-                        color_hi: b.color_hi,
-                        density: b.density,
-                        sigma: b.sigma,
-                    })
-                    .collect();
-                let scale = cloud.and_then(|c| c.density_scale).unwrap_or(1.0);
-                let mode = match cloud.and_then(|c| c.mode) {
-                    Some(ModeName::Mixture) => ColorMode::Mixture,
-                    _ => ColorMode::Constant,
-                };
-                TransferFunction::new(bands, scale, mode)
-                    .map_err(|e| anyhow::anyhow!(band_message(&e)))?
-            }
-            None => {
-                let scale = self.cloud.as_ref().and_then(|c| c.density_scale);
-                default_transfer(data, scale)?
-            }
+    fn resolve_transfer(&self, data: &DataSummary<'_>) -> anyhow::Result<TransferFunction> {
+        let cloud = self.cloud.as_ref();
+        let scale = match cloud.and_then(|c| c.density_scale) {
+            Some(s) => Some(non_negative("cloud.density_scale", s)?),
+            None => None,
         };
+        let mode = cloud.and_then(|c| c.mode);
+        let Some(bands) = cloud.and_then(|c| c.band.as_ref()) else {
+            return default_transfer(data, scale, mode.map_or(DEFAULT_COLOR_MODE, Into::into));
+        };
+        let mut with_hi = None;
+        let mut out = Vec::with_capacity(bands.len());
+        for (k, b) in bands.iter().enumerate() {
+            out.push(resolve_band(k, b)?);
+            if b.color_hi.is_some() && with_hi.is_none() {
+                with_hi = Some(k);
+            }
+        }
+        let mode = match (mode, with_hi) {
+            (Some(ModeName::Constant), Some(k)) => bail!(
+                "cloud.band[{k}].color_hi: a colour at f_hi needs mode = \"mixture\", but cloud.mode is \"constant\" (remove color_hi or the mode)"
+            ),
+            (Some(m), _) => m.into(),
+            // color_hi asks for colour varying across the band: the mixture option.
+            (None, Some(_)) => ColorMode::Mixture,
+            (None, None) => ColorMode::Constant,
+        };
+        TransferFunction::new(out, scale.unwrap_or(1.0), mode)
+            .map_err(|e| anyhow::anyhow!(band_message(&e)))
+    }
 
-        let background = match self.background.as_ref() {
+    fn resolve_background(&self) -> anyhow::Result<Background> {
+        Ok(match self.background.as_ref() {
             None => Background::Color([0.0; 3]),
             Some(BackgroundSection {
                 color: Some(_),
                 checker: Some(_),
-            }) => {
-                bail!("background: give either color or checker, not both")
-            }
+            }) => bail!("background: give either color or checker, not both"),
             Some(BackgroundSection {
                 checker: Some(0), ..
-            }) => {
-                bail!("background.checker: expected a square size of at least 1 pixel, found 0")
-            }
+            }) => bail!("background.checker: expected a square size of at least 1 pixel, found 0"),
             Some(BackgroundSection {
                 checker: Some(s), ..
             }) => Background::Checker { size: *s },
             Some(BackgroundSection { color, .. }) => {
-                let c = color.unwrap_or([0.0; 3]);
-                if c.iter().any(|x| !x.is_finite() || *x < 0.0) {
-                    bail!(
-                        "background.color: expected three finite non-negative numbers, found {c:?}"
-                    );
-                }
-                Background::Color(c)
+                Background::Color(color3("background.color", color.unwrap_or([0.0; 3]))?)
             }
-        };
-        Ok(Scene {
-            camera,
-            transfer,
-            background,
-            ignored_contours: self.contour.as_ref().map_or(0, Vec::len),
-            ignored_lights: self.light.as_ref().map_or(0, Vec::len),
         })
     }
 }
 
-/// A transfer-function error in the scene file's terms.
+/// `n` as a sample count, if it is from 1 to [`MAX_SAMPLES`].
+///
+/// # Errors
+/// A sentence saying what was expected.
+pub fn check_samples(n: i64) -> Result<u32, String> {
+    match u32::try_from(n) {
+        Ok(s) if (1..=MAX_SAMPLES).contains(&s) => Ok(s),
+        _ => Err(format!(
+            "expected an integer from 1 to {MAX_SAMPLES} (samples per pixel axis), found {n}"
+        )),
+    }
+}
+
+fn resolve_band(k: usize, b: &BandSection) -> anyhow::Result<Band> {
+    let key = |what: &str| format!("cloud.band[{k}].{what}");
+    let [lo, hi] = b.range;
+    if !(lo.is_finite() && hi.is_finite()) {
+        bail!(
+            "{}: expected two finite numbers, found {:?}",
+            key("range"),
+            b.range
+        );
+    }
+    if lo >= hi {
+        bail!(
+            "{}: expected [lo, hi] with lo < hi, found [{lo:?}, {hi:?}]",
+            key("range")
+        );
+    }
+    if !(hi - lo).is_finite() {
+        bail!(
+            "{}: [{lo:?}, {hi:?}) is wider than the largest finite number (hi − lo overflows), so the density cannot be interpolated across it; split it into narrower bands",
+            key("range")
+        );
+    }
+    let color = color3(&key("color"), b.color)?;
+    let color_hi = match b.color_hi {
+        Some(c) => Some(color3(&key("color_hi"), c)?),
+        None => None,
+    };
+    for d in b.density {
+        non_negative(&key("density"), d)?;
+    }
+    let sigma = match b.sigma {
+        Some(s) => Some(color3(&key("sigma"), s)?),
+        None => None,
+    };
+    Ok(Band {
+        range: b.range,
+        color,
+        color_hi,
+        density: b.density,
+        sigma,
+    })
+}
+
+fn resolve_contour(k: usize, c: &ContourSection) -> anyhow::Result<ContourSpec> {
+    let key = |what: &str| format!("contour[{k}].{what}");
+    if !c.value.is_finite() {
+        bail!(
+            "{}: expected a finite number, found {:?}",
+            key("value"),
+            c.value
+        );
+    }
+    let surface = match (c.opacity, c.glass) {
+        (Some(_), Some(_)) => {
+            bail!("contour[{k}]: give either opacity (constant) or glass (κ), not both")
+        }
+        (Some(a), None) => {
+            if !(0.0..=1.0).contains(&a) {
+                bail!(
+                    "{}: expected a number in [0, 1], found {a:?}",
+                    key("opacity")
+                );
+            }
+            SurfaceKind::Opacity(a)
+        }
+        (None, Some(kappa)) => SurfaceKind::Glass(non_negative(&key("glass"), kappa)?),
+        (None, None) => SurfaceKind::Opacity(1.0),
+    };
+    let term =
+        |what: &str, x: Option<f64>, default: f64| non_negative(&key(what), x.unwrap_or(default));
+    let shininess = c.shininess.unwrap_or(ContourSpec::DEFAULT_SHININESS);
+    if !(shininess.is_finite() && shininess > 0.0) {
+        bail!(
+            "{}: expected a finite number > 0, found {shininess:?}",
+            key("shininess")
+        );
+    }
+    Ok(ContourSpec {
+        value: c.value,
+        color: color3(&key("color"), c.color)?,
+        surface,
+        ka: term("ka", c.ka, ContourSpec::DEFAULT_KA)?,
+        kd: term("kd", c.kd, ContourSpec::DEFAULT_KD)?,
+        ks: term("ks", c.ks, ContourSpec::DEFAULT_KS)?,
+        shininess,
+    })
+}
+
+/// A transfer-function error in the scene file's terms. The scene's own checks
+/// ([`resolve_band`]) catch every per-band problem first; what is left is the order of bands.
 fn band_message(e: &TransferError) -> String {
     match e {
-        TransferError::NotFinite { band, what } if *what == "density_scale" => {
-            let _ = band;
-            "cloud.density_scale: expected a finite number".to_string()
-        }
-        TransferError::NotFinite { band, what } => {
-            format!("cloud.band[{band}].{what}: expected finite numbers")
-        }
-        TransferError::EmptyRange { band, lo, hi } => {
-            format!("cloud.band[{band}].range: expected [lo, hi] with lo < hi, found [{lo}, {hi}]")
-        }
         TransferError::Overlap { band, lo, prev, prev_hi } => format!(
-            "cloud.band[{band}].range: expected bands sorted and not overlapping, but it starts at {lo}, before cloud.band[{prev}] ends at {prev_hi}"
+            "cloud.band[{band}].range: expected bands sorted and not overlapping, but it starts at {lo:?}, before cloud.band[{prev}] ends at {prev_hi:?}"
         ),
-        TransferError::Negative { what } => format!("{what}: expected non-negative values (cloud.{what})"),
+        TransferError::EmptyRange { band, lo, hi } => {
+            format!("cloud.band[{band}].range: expected [lo, hi] with lo < hi, found [{lo:?}, {hi:?}]")
+        }
+        other => format!("cloud: {other}"),
     }
 }
 
@@ -279,6 +658,11 @@ fn band_message(e: &TransferError) -> String {
 fn quantile(sorted: &[f64], q: f64) -> f64 {
     let k = ((sorted.len() - 1) as f64 * q).round() as usize;
     sorted[k.min(sorted.len() - 1)]
+}
+
+/// `a + (b − a)·t` without overflow for any finite `a`, `b` and `t` in `[0, 1]`.
+fn lerp(a: f64, b: f64, t: f64) -> f64 {
+    a * (1.0 - t) + b * t
 }
 
 /// The distance from `target` along `dir` at which every corner of the data's bounding box
@@ -314,13 +698,21 @@ fn framing_distance(
 }
 
 /// The default transfer function: a glowing ramp over the upper part of the value
-/// distribution (from the median to the maximum), density rising linearly to the maximum,
-/// colours from deep red through orange to pale yellow, in mixture mode so colours blend
-/// smoothly; the density scale makes a ray through the whole box about 4 optical depths at
-/// the densest value.
+/// distribution (from the median to the maximum) in four bands, density rising linearly to
+/// the maximum, colours from deep red through orange to pale yellow; the density scale makes
+/// a ray through the whole box about 4 optical depths at the densest value. In
+/// [`ColorMode::Mixture`] the colours blend smoothly across each band; in
+/// [`ColorMode::Constant`] each band has the mean of its ends' colours.
+///
+/// Band edges are interpolated without overflow, so values anywhere in the `f64` range work.
+///
+/// # Errors
+/// When there are no values, or they reach the largest finite number (no finite band can
+/// hold the maximum).
 pub fn default_transfer(
     data: &DataSummary<'_>,
     scale: Option<f64>,
+    mode: ColorMode,
 ) -> anyhow::Result<TransferFunction> {
     if data.values.is_empty() {
         bail!("no values to build a transfer function from");
@@ -328,13 +720,19 @@ pub fn default_transfer(
     let mut sorted = data.values.to_vec();
     sorted.sort_by(f64::total_cmp);
     let (min, max) = (sorted[0], sorted[sorted.len() - 1]);
-    let mut lo = quantile(&sorted, 0.5).max(min + 0.05 * (max - min));
+    let mut lo = quantile(&sorted, 0.5).max(lerp(min, max, 0.05));
     let mut hi = max;
     if hi <= lo {
         // Constant (or nearly constant) data: one band around the value.
         let pad = max.abs().max(1.0) * 1e-6;
         lo = min - pad;
         hi = max + pad;
+        if !lo.is_finite() {
+            lo = min.next_down();
+        }
+        if !hi.is_finite() {
+            hi = max;
+        }
     }
     let palette = [
         [0.25, 0.02, 0.10],
@@ -344,19 +742,35 @@ pub fn default_transfer(
         [1.0, 0.97, 0.80],
     ];
     let n = palette.len() - 1;
-    let hi_edge = hi + (hi - lo) * 1e-9;
+    // The top band reaches just past the maximum (bands are half-open).
+    let hi_edge = match hi + (hi - lo) * 1e-9 {
+        e if e.is_finite() && e > hi => e,
+        _ => hi.next_up(),
+    };
+    if !hi_edge.is_finite() {
+        bail!(
+            "the values reach {max:?}, the largest finite number: no band of the default transfer function can hold them; give [[cloud.band]] ranges or rescale the values"
+        );
+    }
     let bands: Vec<Band> = (0..n)
         .map(|k| {
-            let a = lo + (hi - lo) * k as f64 / n as f64;
+            let a = lerp(lo, hi, k as f64 / n as f64);
             let b = if k + 1 == n {
                 hi_edge
             } else {
-                lo + (hi - lo) * (k + 1) as f64 / n as f64
+                lerp(lo, hi, (k + 1) as f64 / n as f64)
+            };
+            let (color, color_hi) = match mode {
+                ColorMode::Mixture => (palette[k], Some(palette[k + 1])),
+                ColorMode::Constant => (
+                    std::array::from_fn(|c| 0.5 * (palette[k][c] + palette[k + 1][c])),
+                    None,
+                ),
             };
             Band {
                 range: [a, b],
-                color: palette[k],
-                color_hi: Some(palette[k + 1]),
+                color,
+                color_hi,
                 density: [k as f64 / n as f64, (k + 1) as f64 / n as f64],
                 sigma: None,
             }
@@ -364,117 +778,9 @@ pub fn default_transfer(
         .collect();
     let diag = (data.hi - data.lo).length().max(1e-12);
     let scale = scale.unwrap_or(8.0 / diag);
-    TransferFunction::new(bands, scale, ColorMode::Mixture)
-        .map_err(|e| anyhow::anyhow!(band_message(&e)))
+    TransferFunction::new(bands, scale, mode).map_err(|e| anyhow::anyhow!(band_message(&e)))
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn data(values: &[f64]) -> DataSummary<'_> {
-        DataSummary {
-            lo: DVec3::splat(-1.0),
-            hi: DVec3::ONE,
-            values,
-        }
-    }
-
-    #[test]
-    fn design_example_parses() {
-        let text = r#"
-[camera]
-eye = [3.0, 2.0, 2.5]
-target = [0.0, 0.0, 0.0]
-up = [0.0, 0.0, 1.0]
-fov_y = 30.0
-width = 500
-height = 500
-
-[cloud]
-density_scale = 4.0
-[[cloud.band]]
-range = [0.2, 0.6]
-color = [1.0, 0.5, 0.2]
-density = [0.0, 1.0]
-sigma = [1.0, 1.0, 1.0]
-
-[[contour]]
-value = 0.6
-color = [0.9, 0.9, 1.0]
-opacity = 0.5
-ka = 0.1
-kd = 0.7
-ks = 0.4
-shininess = 40.0
-
-[[light]]
-direction = [-1.0, -1.0, -2.0]
-color = [1.0, 1.0, 1.0]
-
-[background]
-color = [0.0, 0.0, 0.0]
-"#;
-        let s = parse(text).unwrap().resolve(&data(&[0.0, 1.0])).unwrap();
-        assert_eq!(s.camera.width(), 500);
-        assert_eq!(s.transfer.bands().len(), 1);
-        assert_eq!(s.transfer.density_scale(), 4.0);
-        assert_eq!(s.ignored_contours, 1);
-    }
-
-    #[test]
-    fn errors_name_the_key() {
-        let e = parse("[camera]\nfov = 30.0\n").unwrap_err();
-        assert!(format!("{e:#}").contains("fov"), "{e:#}");
-        let e = parse("[camera]\nwidth = \"big\"\n").unwrap_err();
-        assert!(format!("{e:#}").contains("width"), "{e:#}");
-        let e = parse(
-            "[[cloud.band]]\nrange = [0.5, 0.2]\ncolor = [1.0, 1.0, 1.0]\ndensity = [1.0, 1.0]\n",
-        )
-        .unwrap()
-        .resolve(&data(&[0.0]))
-        .unwrap_err();
-        assert!(format!("{e:#}").contains("cloud.band[0].range"), "{e:#}");
-        let e = parse("[camera]\nfov_y = 30.0\northo_height = 2.0\n")
-            .unwrap()
-            .resolve(&data(&[0.0]))
-            .unwrap_err();
-        assert!(format!("{e:#}").contains("fov_y"), "{e:#}");
-        let e = parse("[cloud]\nmode = \"blend\"\n").unwrap_err();
-        assert!(format!("{e:#}").contains("mode"), "{e:#}");
-        let e = parse("[background]\nchecker = 0\n")
-            .unwrap()
-            .resolve(&data(&[0.0]))
-            .unwrap_err();
-        assert!(format!("{e:#}").contains("background.checker"), "{e:#}");
-    }
-
-    #[test]
-    fn defaults_frame_the_data() {
-        let values: Vec<f64> = (0..100).map(f64::from).collect();
-        let s = SceneFile::default().resolve(&data(&values)).unwrap();
-        // Every corner of the box projects inside the image, and one of them touches the
-        // 6% margin (the framing is tight).
-        let cam = &s.camera;
-        let (mut inside, mut widest) = (true, 0.0f64);
-        for k in 0..8 {
-            let c = DVec3::new(
-                if k & 1 == 0 { -1.0 } else { 1.0 },
-                if k & 2 == 0 { -1.0 } else { 1.0 },
-                if k & 4 == 0 { -1.0 } else { 1.0 },
-            );
-            let [x, y] = cam.camera_to_screen(cam.world_to_camera(c));
-            let (nx, ny) = (
-                (2.0 * x / f64::from(cam.width()) - 1.0).abs(),
-                (2.0 * y / f64::from(cam.height()) - 1.0).abs(),
-            );
-            inside &= nx < 1.0 && ny < 1.0;
-            widest = widest.max(nx).max(ny);
-        }
-        assert!(inside && (widest - 1.0 / 1.06).abs() < 1e-9, "{widest}");
-        assert!(s.transfer.band_index(99.0).is_some());
-        assert!(s.transfer.band_index(10.0).is_none());
-        let constant = SceneFile::default().resolve(&data(&[2.0; 5])).unwrap();
-        assert!(constant.transfer.band_index(2.0).is_some());
-    }
-}
+#[path = "scene_tests.rs"]
+mod tests;

@@ -6,6 +6,10 @@
 //! destination is left as it was: no partial output, and an existing file is not clobbered.
 //! The temporary file is created with the process's default permissions (not `0600`), so the
 //! result has the same mode as a file written directly.
+//!
+//! A command that writes several files (an image as PNG and EXR) checks each destination with
+//! [`check_writable`] before its slow work and writes them with [`atomic_write_all`]: all
+//! temporaries first, the renames only once every one is complete, so a failure leaves none.
 
 use std::fs::{File, OpenOptions};
 use std::io::{self, BufWriter, Write};
@@ -103,5 +107,119 @@ where
     drop(file);
     std::fs::rename(&tmp, path)?;
     guard.path = None;
+    Ok(())
+}
+
+/// Checks, before any slow work, that a file can be written at `path`: its directory exists,
+/// is a directory, and accepts a new file (a probe file is created there and removed), and
+/// `path` itself is not a directory. Nothing is left behind.
+///
+/// # Errors
+///
+/// An error whose message names the path and what is wrong with it.
+///
+/// ```
+/// # fn main() -> std::io::Result<()> {
+/// let dir = tempfile::tempdir()?;
+/// tetcloud_io::atomic::check_writable(&dir.path().join("out.png"))?;
+/// assert!(tetcloud_io::atomic::check_writable(&dir.path().join("missing/out.png")).is_err());
+/// assert_eq!(std::fs::read_dir(dir.path())?.count(), 0);
+/// # Ok(()) }
+/// ```
+pub fn check_writable(path: &Path) -> io::Result<()> {
+    let dir = directory_of(path);
+    match std::fs::metadata(dir) {
+        Ok(m) if m.is_dir() => {}
+        Ok(_) => {
+            return Err(io::Error::new(
+                io::ErrorKind::NotADirectory,
+                format!("{} is not a directory", dir.display()),
+            ))
+        }
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {
+            return Err(io::Error::new(
+                io::ErrorKind::NotFound,
+                format!("the directory {} does not exist", dir.display()),
+            ))
+        }
+        Err(e) => {
+            return Err(io::Error::new(
+                e.kind(),
+                format!("cannot use the directory {}: {e}", dir.display()),
+            ))
+        }
+    }
+    if std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+        return Err(io::Error::new(
+            io::ErrorKind::IsADirectory,
+            format!("{} is a directory", path.display()),
+        ));
+    }
+    let (tmp, file) = create_temp(path).map_err(|e| {
+        io::Error::new(
+            e.kind(),
+            format!("cannot create a file in {}: {e}", dir.display()),
+        )
+    })?;
+    drop(file);
+    std::fs::remove_file(&tmp)
+}
+
+/// Writes several files all or none: every file is first written to its own temporary file
+/// (as [`atomic_write`] does) and flushed; only when all of them are complete are they
+/// renamed over their destinations. If creating or writing any temporary fails, all
+/// temporaries are removed and no destination is touched. A rename failing after that (rare:
+/// each temporary sits in its destination's directory) removes the destinations already
+/// renamed that did not exist before; one that existed has been replaced by then.
+///
+/// # Errors
+///
+/// The first I/O error, with the path it concerns in its message.
+///
+/// ```
+/// # fn main() -> std::io::Result<()> {
+/// let dir = tempfile::tempdir()?;
+/// let (a, b) = (dir.path().join("a.txt"), dir.path().join("missing/b.txt"));
+/// assert!(tetcloud_io::atomic::atomic_write_all(&[(&a, b"a"), (&b, b"b")]).is_err());
+/// assert!(!a.exists()); // all or none
+/// tetcloud_io::atomic::atomic_write_all(&[(&a, b"a")])?;
+/// assert_eq!(std::fs::read(&a)?, b"a");
+/// # Ok(()) }
+/// ```
+pub fn atomic_write_all(files: &[(&Path, &[u8])]) -> io::Result<()> {
+    let with_path = |path: &Path, e: io::Error| {
+        io::Error::new(e.kind(), format!("cannot write {}: {e}", path.display()))
+    };
+    let mut guards = Vec::with_capacity(files.len());
+    for &(path, bytes) in files {
+        let (tmp, file) = create_temp(path).map_err(|e| with_path(path, e))?;
+        guards.push(TempGuard {
+            path: Some(tmp.clone()),
+        });
+        let write = || -> io::Result<()> {
+            let mut out = BufWriter::with_capacity(1 << 16, file);
+            out.write_all(bytes)?;
+            let file = out.into_inner().map_err(io::IntoInnerError::into_error)?;
+            file.sync_all()
+        };
+        write().map_err(|e| with_path(path, e))?;
+    }
+    let mut created: Vec<&Path> = Vec::new();
+    for (guard, &(path, _)) in guards.iter_mut().zip(files) {
+        let existed = std::fs::symlink_metadata(path).is_ok();
+        let Some(tmp) = guard.path.clone() else {
+            continue;
+        };
+        if let Err(e) = std::fs::rename(&tmp, path) {
+            for p in created {
+                let _ = std::fs::remove_file(p);
+            }
+            return Err(with_path(path, e));
+        }
+        guard.path = None;
+        if !existed {
+            created.push(path);
+        }
+    }
     Ok(())
 }

@@ -6,11 +6,12 @@
 //!   (XML `.vtu` with raw binary data, legacy ASCII `.vtk`), and readers for the files written.
 //! * [`atomic`]: [`atomic_write`], which writes a file through a temporary file in the same
 //!   directory and a rename, so a failed write never leaves a partial file. Every writer here
-//!   uses it; image writers elsewhere may too.
+//!   uses it; image writers elsewhere may too. [`atomic_write_all`] writes several files all or
+//!   none, and [`check_writable`] checks a destination before slow work.
 
 pub mod atomic;
 pub mod csv;
 pub mod vtk;
 
-pub use atomic::atomic_write;
+pub use atomic::{atomic_write, atomic_write_all, check_writable};
 pub use csv::{load_csv, parse_csv, CsvOptions, Delimiter, LoadError, PointCloud};
