@@ -44,6 +44,19 @@ fn mesh_writes_a_valid_delaunay_vtu_and_vtk() {
         let mesh = TetMesh::from_tets(grid.points, grid.tets);
         check_topology(&mesh).unwrap();
         check_delaunay(&mesh).unwrap();
+        // The report counts the tetrahedra and the faces on the convex hull.
+        let hull_faces = mesh
+            .neighbors
+            .iter()
+            .flatten()
+            .filter(|&&n| n == tetcloud_geom::NO_NEIGHBOR)
+            .count();
+        let err = String::from_utf8_lossy(&status.stderr);
+        let want = format!(
+            "3000 points -> {} tetrahedra, {hull_faces} hull faces",
+            mesh.num_tets()
+        );
+        assert!(err.contains(&want), "{want:?} not in {err}");
     }
 }
 
@@ -98,4 +111,17 @@ fn bad_input_names_file_line_and_column_and_leaves_no_output() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains(".vtu or .vtk"));
+    // An output directory that does not exist is refused before loading anything.
+    let missing = dir.path().join("missing/out.vtu");
+    let out = tetcloud()
+        .args(["mesh", data("torus.csv").to_str().unwrap(), "-o"])
+        .arg(&missing)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("does not exist") && !err.contains("loaded"),
+        "{err}"
+    );
 }

@@ -273,9 +273,8 @@ fn mode_without_bands_picks_the_default_colouring() {
     {
         assert_eq!((c.range, c.density), (m.range, m.density));
         let hi = m.color_hi.unwrap();
-        for k in 0..3 {
-            assert!((c.color[k] - 0.5 * (m.color[k] + hi[k])).abs() < 1e-15);
-        }
+        let mean: [f64; 3] = std::array::from_fn(|k| 0.5 * (m.color[k] + hi[k]));
+        assert_eq!(c.color, mean);
     }
     // density_scale takes effect without bands too.
     let scaled = resolve("[cloud]\ndensity_scale = 2.5\n", &values).unwrap();
