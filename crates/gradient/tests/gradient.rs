@@ -48,34 +48,84 @@ fn linear_value(c: DVec3, p: DVec3, d: f64) -> f64 {
     s + err
 }
 
+/// An upper bound on `|fl(g) − g|` for the `f64` Cramer formula of a tet's gradient
+/// (`tetcloud_geom::simplex::tet_gradient`: `g = Σ (f_i − f_0)·(e_j × e_k) / (e_1·(e_2 × e_3))`
+/// with `e_i = p_i − p_0`), from standard forward error analysis on the inputs alone: each
+/// difference, product and sum adds a relative `u = 2⁻⁵³` to the absolute values it combines,
+/// about 8 roundings deep in the numerator and 7 in the determinant; 20u leaves a safe margin.
+/// `g_exact` is the exact gradient of the same inputs.
+fn cramer_error_bound(p: [DVec3; 4], f: [f64; 4], g_exact: DVec3) -> f64 {
+    let u = f64::EPSILON / 2.0;
+    let e = [p[1] - p[0], p[2] - p[0], p[3] - p[0]].map(DVec3::abs);
+    let abs_cross = |a: DVec3, b: DVec3| {
+        DVec3::new(
+            a.y * b.z + a.z * b.y,
+            a.z * b.x + a.x * b.z,
+            a.x * b.y + a.y * b.x,
+        )
+    };
+    let c = [
+        abs_cross(e[1], e[2]),
+        abs_cross(e[2], e[0]),
+        abs_cross(e[0], e[1]),
+    ];
+    let numerator: f64 = (0..3)
+        .map(|i| (f[i + 1] - f[0]).abs() * c[i].length())
+        .sum();
+    let det_abs = e[0].dot(c[0]);
+    let det = (p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0])).abs();
+    20.0 * u * (numerator + g_exact.length() * det_abs) / det + 2.0 * u * g_exact.length()
+}
+
 /// Every estimator reproduces the linear field `c·x + d` to `tol` relative error. Exception:
 /// a tetrahedron's own gradient is only as exact as the tetrahedron is well conditioned (a
 /// random mesh's hull slivers reach 3e-11 with values rounded to `f64`), and the averaging
 /// estimators, convex combinations of their tets' gradients, may inherit that — but never
-/// more: their error stays within the worst incident tet's (up to the averaging's rounding).
+/// more. That bound comes from outside the library: per tet, the exact rational gradient of
+/// the same `f64` inputs (testkit), whose distance to `c` is the data's own rounding error,
+/// plus an a-priori bound on the `f64` formula's rounding ([`cramer_error_bound`]).
 fn check_linear(mesh: &TetMesh, c: DVec3, d: f64, tol: f64) {
+    use tetcloud_testkit::exact::{qv, sub, tet_gradient, to_f64};
     let f: Vec<f64> = mesh.points.iter().map(|&p| linear_value(c, p, d)).collect();
     let rel = |g: DVec3| (g - c).length() / c.length();
-    let per_tet = tet_gradients(mesh, &f).expect("valid");
-    let worst_tet = per_tet.iter().map(|&g| rel(g)).fold(0.0, f64::max);
-    // The worst tet error around each vertex.
-    let mut incident = vec![0.0f64; mesh.points.len()];
+    let qc = qv(c);
+    // Per tet: an independent bound on the relative error of its f64 gradient.
+    let per_tet: Vec<f64> = (0..mesh.num_tets())
+        .map(|t| {
+            let p = mesh.tet_points(t);
+            let ft = mesh.tets[t].map(|v| f[v as usize]);
+            let Some(g) = tet_gradient(p, ft) else {
+                return 0.0; // flat: no weight in any estimator
+            };
+            let diff = sub(&g, &qc).map(|x| to_f64(&x));
+            let g64 = DVec3::from_array(g.map(|x| to_f64(&x)));
+            (DVec3::from_array(diff).length() + cramer_error_bound(p, ft, g64)) / c.length()
+        })
+        .collect();
+    let worst_tet = per_tet.iter().copied().fold(0.0, f64::max);
+    // The worst tet bound around each vertex, and the number of tets there.
+    let mut incident = vec![(0.0f64, 0usize); mesh.points.len()];
     for (t, vs) in mesh.tets.iter().enumerate() {
         for &v in vs {
-            incident[v as usize] = incident[v as usize].max(rel(per_tet[t]));
+            let e = &mut incident[v as usize];
+            *e = (e.0.max(per_tet[t]), e.1 + 1);
         }
     }
+    let u = f64::EPSILON / 2.0;
     for e in ESTIMATORS {
         let g = vertex_gradients(mesh, &f, e).expect("valid");
         for (v, &gv) in g.iter().enumerate() {
+            let (bound, n) = incident[v];
             let allowed = match e {
                 Estimator::LeastSquares => tol,
-                _ => tol.max(incident[v] * (1.0 + 1e-9)),
+                // A (weighted) mean of n gradients, each within `bound`; summing and dividing
+                // adds a few n·u relative.
+                _ => tol.max(bound + 4.0 * (n as f64 + 2.0) * u),
             };
             let err = rel(gv);
             assert!(
                 err <= allowed,
-                "{e:?}: vertex {v}: relative error {err:e} > {allowed:e} (worst tet {worst_tet:e})"
+                "{e:?}: vertex {v}: relative error {err:e} > {allowed:e} (worst tet bound {worst_tet:e})"
             );
         }
     }

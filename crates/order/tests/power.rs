@@ -77,13 +77,41 @@ fn exact_key(view: &View, c: &[Q; 3], p0: DVec3) -> (Q, Q) {
     }
 }
 
+/// What [`check_lemma`] did: interior faces checked (tie-free), faces skipped because their
+/// two cells share a circumsphere, and face–view comparisons made.
+#[derive(Debug)]
+struct LemmaCount {
+    faces: usize,
+    ties: usize,
+    checks: usize,
+}
+
+impl LemmaCount {
+    /// Every interior face was either checked from every view or skipped as a tie, and at
+    /// least `min_faces` were checked.
+    fn assert_covers(&self, mesh: &TetMesh, views: &[View], min_faces: usize) {
+        assert_eq!(
+            self.faces + self.ties,
+            interior_faces(mesh).len(),
+            "{self:?}"
+        );
+        assert_eq!(self.checks, self.faces * views.len(), "{self:?}");
+        assert!(
+            self.faces >= min_faces,
+            "only {} faces checked (of {}), wanted {min_faces}",
+            self.faces,
+            self.faces + self.ties
+        );
+    }
+}
+
 /// Edelsbrunner's lemma on every tie-free interior face, exactly: the cell on the eye's side
 /// has the smaller `g`; on the face's plane the two `g` are equal.
-fn check_lemma(mesh: &TetMesh, views: &[View]) -> usize {
+fn check_lemma(mesh: &TetMesh, views: &[View]) -> LemmaCount {
     let centers: Vec<[Q; 3]> = (0..mesh.num_tets())
         .map(|t| circumcenter(mesh.tet_points(t)))
         .collect();
-    let mut checked = 0;
+    let (mut checks, mut faces, mut ties) = (0, 0, 0);
     for (t, i, n) in interior_faces(mesh) {
         let far = mesh.tets[n]
             .iter()
@@ -93,8 +121,10 @@ fn check_lemma(mesh: &TetMesh, views: &[View]) -> usize {
         let pt = mesh.tet_points(t);
         let tie = insphere(pt[0], pt[1], pt[2], pt[3], mesh.points[far as usize]) == SphereSide::On;
         if tie {
+            ties += 1;
             continue;
         }
+        faces += 1;
         let [a, b, c] = mesh.face_vertices(t, i).map(|v| mesh.points[v as usize]);
         for view in views {
             let gt = exact_key(view, &centers[t], pt[0]);
@@ -108,10 +138,14 @@ fn check_lemma(mesh: &TetMesh, views: &[View]) -> usize {
                     }
                 }
             }
-            checked += 1;
+            checks += 1;
         }
     }
-    checked
+    LemmaCount {
+        faces,
+        ties,
+        checks,
+    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -165,22 +199,29 @@ fn lemma_holds_exactly_on_random_delaunay_meshes() {
         let pts = random_points(seed, 40, 1.0, DVec3::ZERO);
         let mesh = delaunay(pts);
         let views = views_for(&mesh, seed + 100);
-        assert!(check_lemma(&mesh, &views) > 100);
+        let count = check_lemma(&mesh, &views);
+        // 40 random points: about 150 interior faces, none tied.
+        count.assert_covers(&mesh, &views, 100);
+        assert_eq!(count.ties, 0);
         sort_and_check(&mesh, &views);
     }
 }
 
 #[test]
 fn lemma_holds_exactly_on_brute_force_meshes() {
+    let mut faces = 0;
     for seed in 0..6 {
         let pts = random_points(seed, 11, 1.0, DVec3::new(3.0, -2.0, 1.0));
-        let Some(mesh) = brute_delaunay(pts) else {
-            continue;
-        };
+        // Random points are in general position: the brute force always succeeds.
+        let mesh = brute_delaunay(pts).expect("a tiling of random points");
         let views = views_for(&mesh, seed);
-        check_lemma(&mesh, &views);
+        let count = check_lemma(&mesh, &views);
+        count.assert_covers(&mesh, &views, 1);
+        faces += count.faces;
         sort_and_check(&mesh, &views);
     }
+    eprintln!("brute-force meshes: {faces} interior faces checked");
+    assert!(faces >= 6 * 8, "{faces}");
 }
 
 #[test]
@@ -188,7 +229,11 @@ fn lemma_holds_on_lattice_faces_between_cubes() {
     // Within a cube every pair ties; between cubes the lemma is strict.
     let mesh = kuhn_lattice([2, 2, 2], DVec3::splat(0.25), DVec3::splat(0.125));
     let views = views_for(&mesh, 3);
-    assert!(check_lemma(&mesh, &views) > 0);
+    let count = check_lemma(&mesh, &views);
+    // 8 cubes of 6 Kuhn tets: 6 faces inside each cube (around its diagonal, all tied), and
+    // 12 inner squares of 2 triangles between cubes.
+    count.assert_covers(&mesh, &views, 24);
+    assert_eq!((count.faces, count.ties), (24, 8 * 6), "{count:?}");
 }
 
 #[test]
@@ -338,17 +383,15 @@ proptest! {
             }
             _ => random_points(seed, n.min(12), scale, off),
         };
+        // Inputs without a mesh (too few distinct points, all coplanar) are rejected, so that
+        // every counted case sorts a real mesh.
         let mesh = if kind == 4 {
-            match brute_delaunay(pts) {
-                Some(m) => m,
-                None => return Ok(()),
-            }
+            brute_delaunay(pts)
         } else {
-            match tetcloud_delaunay::triangulate(pts) {
-                Ok(t) => t.mesh,
-                Err(_) => return Ok(()),
-            }
+            tetcloud_delaunay::triangulate(pts).ok().map(|t| t.mesh)
         };
+        prop_assume!(mesh.as_ref().is_some_and(|m| !interior_faces(m).is_empty()));
+        let mesh = mesh.expect("assumed");
         let views = views_for(&mesh, seed ^ 0x5eed);
         sort_and_check(&mesh, &views);
     }
@@ -361,6 +404,9 @@ proptest! {
     fn lemma_on_small_random_meshes(seed in any::<u64>(), n in 6usize..30) {
         let mesh = delaunay(random_points(seed, n, 1.0, DVec3::ZERO));
         let views = views_for(&mesh, seed);
-        check_lemma(&mesh, &views);
+        let count = check_lemma(&mesh, &views);
+        // At least 6 points: at least 3 tets, so 2 interior faces; random, so no ties.
+        count.assert_covers(&mesh, &views, 2);
+        prop_assert_eq!(count.ties, 0);
     }
 }

@@ -82,7 +82,9 @@ pub fn slab_points(seed: u64, n: usize, thickness: f64) -> Vec<DVec3> {
 
 /// Exact rational arithmetic on `f64` input, for oracles (every `f64` is a rational).
 pub mod exact {
+    use num_bigint::BigInt;
     use num_rational::BigRational;
+    use num_traits::Zero;
     use tetcloud_geom::DVec3;
 
     /// An exact rational.
@@ -139,5 +141,152 @@ pub mod exact {
             }
             det3(&m) / &det
         })
+    }
+
+    /// `x = m·2^e` exactly, with `m` an integer (`x` finite).
+    fn decompose(x: f64) -> (BigInt, i32) {
+        let bits = x.to_bits();
+        let exponent = ((bits >> 52) & 0x7ff) as i32;
+        let fraction = bits & ((1u64 << 52) - 1);
+        let (m, e) = if exponent == 0 {
+            (fraction, -1074)
+        } else {
+            (fraction | (1u64 << 52), exponent - 1075)
+        };
+        let m = BigInt::from(m);
+        (if x.is_sign_negative() { -m } else { m }, e)
+    }
+
+    /// The numbers `xs` as integers times one common power of two `2^e`: `(integers, e)`.
+    fn common_scale<const N: usize>(xs: [f64; N]) -> ([BigInt; N], i32) {
+        let parts = xs.map(decompose);
+        let e = parts
+            .iter()
+            .filter(|(m, _)| !m.is_zero())
+            .map(|&(_, e)| e)
+            .min()
+            .unwrap_or(0);
+        (
+            parts.map(|(m, k)| {
+                if m.is_zero() {
+                    m
+                } else {
+                    m << (k - e) as usize
+                }
+            }),
+            e,
+        )
+    }
+
+    fn det3_int(r: &[[BigInt; 3]; 3]) -> BigInt {
+        &r[0][0] * (&r[1][1] * &r[2][2] - &r[1][2] * &r[2][1])
+            - &r[0][1] * (&r[1][0] * &r[2][2] - &r[1][2] * &r[2][0])
+            + &r[0][2] * (&r[1][0] * &r[2][1] - &r[1][1] * &r[2][0])
+    }
+
+    /// The exact gradient of the linear interpolant of `f` on the tetrahedron `p` (both taken
+    /// exactly as the rationals they are): solves `(p_i − p_0)·g = f_i − f_0`, `i = 1..3`, by
+    /// Cramer's rule, in integers (every coordinate and value scaled by a common power of
+    /// two), with one rational division at the end. `None` for a flat tetrahedron.
+    #[must_use]
+    pub fn tet_gradient(p: [DVec3; 4], f: [f64; 4]) -> Option<[Q; 3]> {
+        let coords: [f64; 12] = std::array::from_fn(|k| p[k / 3][k % 3]);
+        let (c, ep) = common_scale(coords);
+        let (v, ef) = common_scale(f);
+        let rows: [[BigInt; 3]; 3] =
+            std::array::from_fn(|i| std::array::from_fn(|a| &c[3 * (i + 1) + a] - &c[a]));
+        let rhs: [BigInt; 3] = std::array::from_fn(|i| &v[i + 1] - &v[0]);
+        let det = det3_int(&rows);
+        if det.is_zero() {
+            return None;
+        }
+        // g = N / det · 2^(ef − ep): the rows carry 2^ep, the right-hand side 2^ef.
+        let shift = ef - ep;
+        Some(std::array::from_fn(|col| {
+            let mut m = rows.clone();
+            for (r, row) in m.iter_mut().enumerate() {
+                row[col] = rhs[r].clone();
+            }
+            let n = det3_int(&m);
+            if shift >= 0 {
+                Q::new(n << shift as usize, det.clone())
+            } else {
+                Q::new(n, det.clone() << (-shift) as usize)
+            }
+        }))
+    }
+
+    /// The same gradient by rational Cramer's rule, written the obvious way (slow: every
+    /// operation reduces a fraction); checks [`tet_gradient`]'s integer scaling.
+    #[must_use]
+    pub fn tet_gradient_rational(p: [DVec3; 4], f: [f64; 4]) -> Option<[Q; 3]> {
+        let p: Vec<[Q; 3]> = p.iter().map(|&x| qv(x)).collect();
+        let rows: [[Q; 3]; 3] = std::array::from_fn(|i| sub(&p[i + 1], &p[0]));
+        let rhs: [Q; 3] = std::array::from_fn(|i| q(f[i + 1]) - q(f[0]));
+        let det = det3(&rows);
+        if det.is_zero() {
+            return None;
+        }
+        Some(std::array::from_fn(|col| {
+            let mut m = rows.clone();
+            for (r, row) in m.iter_mut().enumerate() {
+                row[col] = rhs[r].clone();
+            }
+            det3(&m) / &det
+        }))
+    }
+
+    /// `x` as a nearby `f64` (`NaN` if it has none).
+    #[must_use]
+    pub fn to_f64(x: &Q) -> f64 {
+        use num_traits::ToPrimitive;
+        x.to_f64().unwrap_or(f64::NAN)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::exact::{q, tet_gradient, tet_gradient_rational};
+    use super::random_points;
+    use tetcloud_geom::DVec3;
+
+    #[test]
+    fn integer_and_rational_gradients_agree() {
+        // Mixed scales, subnormals, zeros and negative values.
+        let cases: Vec<([DVec3; 4], [f64; 4])> = vec![
+            (
+                [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
+                [1.0, 2.0, 3.0, 4.0],
+            ),
+            (
+                [
+                    DVec3::new(1e-300, 0.0, 0.0),
+                    DVec3::new(1.0, 1e-310, 0.0),
+                    DVec3::new(0.0, 1.0, 5e-324),
+                    DVec3::new(0.1, 0.2, 1e10),
+                ],
+                [0.0, -1e-320, 3.5, 1e300],
+            ),
+        ];
+        let mut all = cases;
+        for s in 0..20u64 {
+            let p = random_points(s, 4, 10f64.powi(s as i32 - 10), DVec3::splat(s as f64));
+            let f = random_points(s + 100, 2, 1.0, DVec3::ZERO);
+            all.push(([p[0], p[1], p[2], p[3]], [f[0].x, f[0].y, f[1].x, f[1].y]));
+        }
+        for (p, f) in all {
+            assert_eq!(
+                tet_gradient(p, f),
+                tet_gradient_rational(p, f),
+                "{p:?} {f:?}"
+            );
+        }
+        // The unit tet's gradient of 1 + x + 2y + 3z, exactly.
+        let g = tet_gradient(
+            [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
+            [1.0, 2.0, 3.0, 4.0],
+        );
+        assert_eq!(g, Some([q(1.0), q(2.0), q(3.0)]));
+        assert_eq!(tet_gradient([DVec3::ZERO; 4], [0.0; 4]), None);
     }
 }

@@ -60,7 +60,8 @@ pub fn five_tet_lattice(n: [usize; 3], spacing: DVec3, origin: DVec3) -> TetMesh
 
 /// Delaunay tetrahedralization by brute force: every 4-subset that is not flat and whose
 /// circumsphere has no point strictly inside. Correct for points in general position (no 5
-/// cospherical); `None` if the result fails to tile (degenerate input).
+/// cospherical); `None` for cospherical input, or if the result does not tile the convex hull
+/// ([`tiles_the_hull`], checked exactly).
 pub fn brute_delaunay(points: Vec<DVec3>) -> Option<TetMesh> {
     let n = points.len();
     let mut tets = Vec::new();
@@ -98,9 +99,68 @@ pub fn brute_delaunay(points: Vec<DVec3>) -> Option<TetMesh> {
         }
     }
     let mesh = with_adjacency(points, tets);
-    // Every face is shared by at most two tets in a valid tiling; a quick volume check
-    // against the hull is left to the Delaunay crate's own tests.
-    Some(mesh)
+    tiles_the_hull(&mesh).then_some(mesh)
+}
+
+/// Whether the positively oriented tets of `mesh` tile the convex hull of its points, checked
+/// exactly: every point is a vertex of some tet; every face belongs to one or two tets; the
+/// two tets of a shared face lie on opposite sides of its plane; and every face of only one
+/// tet has all points on that tet's side of its plane or on it (a hull face). Then the number
+/// of tets covering a point is the same everywhere inside the hull (it changes only across
+/// faces, and crossing a shared face leaves one tet and enters one), and it is one next to a
+/// hull face: a tiling.
+pub fn tiles_the_hull(mesh: &TetMesh) -> bool {
+    let opposite = |o: Orientation| match o {
+        Orientation::Negative => Orientation::Positive,
+        Orientation::Zero => Orientation::Zero,
+        Orientation::Positive => Orientation::Negative,
+    };
+    use std::collections::HashMap;
+    let mut used = vec![false; mesh.points.len()];
+    let mut faces: HashMap<[u32; 3], Vec<(usize, usize)>> = HashMap::new();
+    for (t, tet) in mesh.tets.iter().enumerate() {
+        let p = mesh.tet_points(t);
+        if orient3d(p[0], p[1], p[2], p[3]) != Orientation::Positive {
+            return false;
+        }
+        for &v in tet {
+            used[v as usize] = true;
+        }
+        for i in 0..4 {
+            let mut key = mesh.face_vertices(t, i);
+            key.sort_unstable();
+            faces.entry(key).or_default().push((t, i));
+        }
+    }
+    if used.contains(&false) {
+        return false;
+    }
+    for (key, owners) in &faces {
+        let [a, b, c] = key.map(|v| mesh.points[v as usize]);
+        // The side of the plane (a, b, c) that the vertex opposite face i of tet t is on.
+        let side =
+            |&(t, i): &(usize, usize)| orient3d(a, b, c, mesh.points[mesh.tets[t][i] as usize]);
+        match owners.as_slice() {
+            [one] => {
+                let inside = side(one);
+                if mesh
+                    .points
+                    .iter()
+                    .any(|&q| orient3d(a, b, c, q) == opposite(inside))
+                {
+                    return false;
+                }
+            }
+            [x, y] => {
+                let (sx, sy) = (side(x), side(y));
+                if sx == Orientation::Zero || sx != opposite(sy) {
+                    return false;
+                }
+            }
+            _ => return false,
+        }
+    }
+    true
 }
 
 pub use tetcloud_testkit::{random_points, rng, slab_points, sphere_points};

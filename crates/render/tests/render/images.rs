@@ -1,5 +1,9 @@
-//! Small reference images under `tests/images/`, compared numerically. A failing comparison
-//! writes `<name>.fail.png` (expected | diff ×10 | actual); `REPLACE=1` regenerates them.
+//! Small reference images under `tests/images/`, compared numerically: regression guards
+//! that catch any change. A failing comparison writes `<name>.fail.png` (expected | diff ×10 |
+//! actual); `REPLACE=1` regenerates them, and a missing reference is a failure otherwise. A
+//! reference was written by the code under test, so each one is also backed by an
+//! independent check: every pixel of the image against the brute-force ray marcher in
+//! `support.rs` (its own camera, point location and quadrature), to the marcher test's 2e-3.
 
 use std::path::PathBuf;
 
@@ -8,7 +12,7 @@ use tetcloud_render::{
     render, Background, Band, ColorMode, Image, RenderOptions, TransferFunction,
 };
 
-use crate::support::{kuhn_mesh, tet_order, RefCamera, Viewpoint};
+use crate::support::{kuhn_mesh, march, tet_order, RefCamera, TetLocator, Viewpoint};
 
 fn images_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/images")
@@ -46,7 +50,7 @@ fn srgb(x: f32) -> u8 {
 fn check_reference(name: &str, img: &Image) {
     let dir = images_dir();
     let exr_path = dir.join(format!("{name}.exr"));
-    if std::env::var_os("REPLACE").is_some() || !exr_path.exists() {
+    if std::env::var_os("REPLACE").is_some() {
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(&exr_path, img.to_exr_bytes().unwrap()).unwrap();
         std::fs::write(
@@ -56,6 +60,11 @@ fn check_reference(name: &str, img: &Image) {
         .unwrap();
         return;
     }
+    assert!(
+        exr_path.exists(),
+        "{name}: the reference {} is missing; run with REPLACE=1 to write it (and commit it)",
+        exr_path.display()
+    );
     let (w, h, want) = read_exr(&exr_path);
     assert_eq!((w as u32, h as u32), (img.width(), img.height()));
     let mut worst = 0.0f32;
@@ -127,5 +136,35 @@ fn torus_reference_image() {
     )
     .unwrap()
     .image;
+    check_against_marcher(&img, &cam, &mesh, &values, &tf);
     check_reference("torus_small", &img);
+}
+
+/// Every pixel against the independent ray marcher (as in `reference.rs`: step 2e-4,
+/// tolerance 2e-3 per channel and in alpha), and the image not empty.
+fn check_against_marcher(
+    img: &Image,
+    cam: &RefCamera,
+    mesh: &tetcloud_geom::TetMesh,
+    values: &[f64],
+    tf: &TransferFunction,
+) {
+    let mut field = TetLocator::new(mesh, values);
+    let (mut worst, mut lit) = (0.0f64, 0);
+    for j in 0..cam.height {
+        for i in 0..cam.width {
+            let (o, d) = cam.ray(i, j);
+            let (c, t) = march(&mut field, tf, o, d, 2e-4);
+            let a_ref = 1.0 - (t[0] + t[1] + t[2]) / 3.0;
+            worst = worst.max((img.alpha(i, j) - a_ref).abs());
+            let got = img.color(i, j);
+            for k in 0..3 {
+                worst = worst.max((got[k] - c[k]).abs());
+            }
+            lit += usize::from(a_ref > 0.1);
+        }
+    }
+    eprintln!("reference image vs marcher: max abs error {worst:e}, {lit} pixels with alpha > 0.1");
+    assert!(worst <= 2e-3, "max abs error against the marcher {worst:e}");
+    assert!(lit > 200, "only {lit} pixels with alpha > 0.1");
 }
