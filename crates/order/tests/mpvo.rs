@@ -398,7 +398,7 @@ fn config(cases: u32) -> Config {
 }
 
 proptest! {
-    #![proptest_config(config(16))]
+    #![proptest_config(config(256))]
 
     #[test]
     fn mpvo_orders_grids_and_jittered_meshes(

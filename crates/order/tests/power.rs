@@ -357,7 +357,7 @@ fn config(cases: u32) -> Config {
 }
 
 proptest! {
-    #![proptest_config(config(24))]
+    #![proptest_config(config(256))]
 
     #[test]
     fn power_sort_respects_every_face(
@@ -398,7 +398,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(config(12))]
+    #![proptest_config(config(24))]
 
     #[test]
     fn lemma_on_small_random_meshes(seed in any::<u64>(), n in 6usize..30) {
