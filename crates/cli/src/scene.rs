@@ -341,6 +341,18 @@ impl SceneFile {
         (width, cam.and_then(|c| c.height).unwrap_or(width))
     }
 
+    /// [`SceneFile::image_size`], checked: 1 to 65536 pixels each way (the camera's limit).
+    ///
+    /// # Errors
+    /// A sentence naming `camera.width` / `camera.height` and the size found.
+    pub fn checked_image_size(&self) -> anyhow::Result<(u32, u32)> {
+        let (w, h) = self.image_size();
+        if !(1..=65536).contains(&w) || !(1..=65536).contains(&h) {
+            bail!("camera.width, camera.height: expected 1 to 65536 pixels each, found {w}x{h}");
+        }
+        Ok((w, h))
+    }
+
     /// `[camera] samples`, checked: 1 when not given.
     ///
     /// # Errors
@@ -369,6 +381,7 @@ impl SceneFile {
         self.resolve_background()?;
         self.resolve_surfaces()?;
         self.samples()?;
+        self.checked_image_size()?;
         Ok(())
     }
 
@@ -466,7 +479,7 @@ impl SceneFile {
                 fov_y_degrees: f.unwrap_or(30.0),
             },
         };
-        let (width, height) = self.image_size();
+        let (width, height) = self.checked_image_size()?;
         let eye = get(|c| c.eye).unwrap_or_else(|| {
             // A three-quarter view from the front, slightly above, just far enough that the
             // bounding box's corners fit the view with a 6% margin (the bounding sphere

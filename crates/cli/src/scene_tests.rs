@@ -227,6 +227,11 @@ fn check_finds_data_independent_mistakes_without_the_data() {
         ),
         ("[camera]\nsamples = 0\n", "camera.samples"),
         ("[background]\nchecker = 0\n", "background.checker"),
+        (
+            "[camera]\nwidth = 0\n",
+            "camera.width, camera.height: expected 1 to 65536 pixels each, found 0x0",
+        ),
+        ("[camera]\nwidth = 100\nheight = 70000\n", "found 100x70000"),
     ] {
         let e = format!("{:#}", parse(text).unwrap().check().unwrap_err());
         assert!(e.contains(want), "{text}: {e}");
