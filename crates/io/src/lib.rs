@@ -14,7 +14,8 @@
 //! * [`nrrd`]: NRRD volumes, attached or detached, raw, gzip or ASCII.
 //! * [`atomic`]: [`atomic_write`], which writes a file through a temporary file in the same
 //!   directory and a rename, so a failed write never leaves a partial file. Every writer here
-//!   uses it; image writers elsewhere may too.
+//!   uses it; image writers elsewhere may too. [`atomic_write_all`] writes several files all or
+//!   none, and [`check_writable`] checks a destination before slow work.
 //!
 //! The VTK and NRRD readers are written by hand, not taken from a crate: `vtkio` fails on this
 //! project's files (see [`vtk`]), and no permissive NRRD crate is usable.
@@ -30,7 +31,7 @@ pub mod load;
 pub mod nrrd;
 pub mod vtk;
 
-pub use atomic::atomic_write;
+pub use atomic::{atomic_write, atomic_write_all, check_writable};
 pub use csv::{load_csv, parse_csv, CsvOptions, Delimiter, LoadError, PointCloud};
 pub use dataset::{
     CellType, CurvilinearGrid, Dataset, Lattice, SampleType, UnstructuredMesh, ValueLocation,
