@@ -9,6 +9,8 @@
 //!   `UNSTRUCTURED_GRID`, `CELLS`, `CELL_TYPES`, `POINT_DATA` / `SCALARS`). Numbers are
 //!   printed with Rust's shortest round-trip formatting (`{:?}`), so they too read back
 //!   bit-exactly.
+//! * [`write_vtp`]: a triangle surface as VTK XML `PolyData` (`.vtp`) in the same layout, with
+//!   `Normals` and one scalar as point data ([`crate::surface`] has the other surface formats).
 //! * [`write_mesh`] picks the format from the extension ([`MeshFormat::from_path`]).
 //!
 //! Every cell is `VTK_TETRA` (type 10) with the mesh's vertex order. [`TetMesh`] keeps its
@@ -19,11 +21,12 @@
 //! numbers) and write through [`atomic_write`](crate::atomic_write), so no partial file is
 //! left on any error.
 //!
-//! [`read_vtu`] and [`read_legacy_vtk`] read back the files these writers produce (and legacy
+//! [`read_vtu`], [`read_vtp`] and [`read_legacy_vtk`] read back the files these writers produce (and legacy
 //! ASCII files of the same shape written by other tools), for tests and round trips; they are
 //! not general VTK readers.
 
 mod legacy;
+mod polydata;
 #[cfg(test)]
 mod tests;
 mod xml;
@@ -33,6 +36,7 @@ use std::path::{Path, PathBuf};
 use tetcloud_geom::{DVec3, TetMesh};
 
 pub use legacy::{read_legacy_vtk, write_legacy_vtk};
+pub use polydata::{read_vtp, write_vtp, VtkPolyData};
 pub use xml::{read_vtu, write_vtu};
 
 /// VTK's cell type number for a linear tetrahedron.

@@ -9,7 +9,7 @@ use super::{io_error, validate, ReadError, VtkTetGrid, WriteError, VTK_TETRA};
 use crate::atomic_write;
 
 /// Escapes text for an XML attribute value.
-fn escape_attr(text: &str) -> String {
+pub(crate) fn escape_attr(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
@@ -163,7 +163,7 @@ pub fn write_vtu(
 
 /// One `<DataArray …/>` of the header.
 struct ArrayInfo {
-    /// The enclosing element: `PointData`, `Points` or `Cells`.
+    /// The enclosing element, e.g. `PointData`, `Points`, `Cells` or `Polys`.
     section: &'static str,
     name: String,
     ty: String,
@@ -179,6 +179,189 @@ fn attr(tag: &str, key: &str) -> Option<String> {
     Some(unescape_attr(&tag[start..start + len]))
 }
 
+/// A VTK XML file with one piece and raw appended `UInt64`-headed little-endian arrays, as
+/// this crate's writers produce: the header's arrays, found by section and name. Shared by
+/// the `.vtu` and `.vtp` readers.
+pub(crate) struct AppendedFile<'a> {
+    path: &'a Path,
+    piece: &'a str,
+    /// 1-based line of the `<AppendedData>` tag.
+    tag_line: u64,
+    data: &'a [u8],
+    arrays: Vec<ArrayInfo>,
+    /// The name of the first `PointData` array.
+    first_point_array: Option<String>,
+}
+
+impl<'a> AppendedFile<'a> {
+    /// Parses the header of `bytes` (read from `path`), which must declare `grid_type`
+    /// (`UnstructuredGrid`, `PolyData`); `sections` are the elements whose arrays are kept.
+    pub(crate) fn parse(
+        path: &'a Path,
+        bytes: &'a [u8],
+        grid_type: &str,
+        sections: &[&'static str],
+    ) -> Result<Self, ReadError> {
+        let fail = |line: u64, message: String| ReadError::Format {
+            path: path.to_owned(),
+            line,
+            message,
+        };
+        let marker = b"<AppendedData encoding=\"raw\">";
+        let tag_at = bytes
+            .windows(marker.len())
+            .position(|w| w == marker)
+            .ok_or_else(|| fail(1, "no raw <AppendedData> block".to_owned()))?;
+        let header = std::str::from_utf8(&bytes[..tag_at])
+            .map_err(|_| fail(1, "the XML header is not UTF-8".to_owned()))?;
+        let tag_line = 1 + header.matches('\n').count() as u64;
+        let underscore = bytes[tag_at + marker.len()..]
+            .iter()
+            .position(|&b| b == b'_')
+            .ok_or_else(|| fail(tag_line, "no '_' starts the appended data".to_owned()))?;
+        let data = &bytes[tag_at + marker.len() + underscore + 1..];
+
+        if !header.contains(&format!("type=\"{grid_type}\""))
+            || !header.contains("byte_order=\"LittleEndian\"")
+            || !header.contains("header_type=\"UInt64\"")
+        {
+            return Err(fail(
+                2,
+                format!("expected a little-endian {grid_type} with header_type=\"UInt64\""),
+            ));
+        }
+        let piece_at = header
+            .find("<Piece ")
+            .ok_or_else(|| fail(1, "no <Piece> element".to_owned()))?;
+        let piece = &header[piece_at..piece_at + header[piece_at..].find('>').unwrap_or(0)];
+
+        let mut arrays = Vec::new();
+        let mut rest = header;
+        let mut section = "";
+        let mut first_point_array = None;
+        while let Some(at) = rest.find('<') {
+            let end = rest[at..].find('>').map_or(rest.len(), |e| at + e + 1);
+            let tag = &rest[at..end];
+            if let Some(open) = sections.iter().copied().find(|s| {
+                tag.strip_prefix('<')
+                    .and_then(|t| t.strip_prefix(s))
+                    .is_some_and(|t| t.starts_with([' ', '>']))
+                    && !tag.ends_with("/>")
+            }) {
+                section = open;
+            } else if tag.starts_with("</") {
+                section = "";
+            } else if tag.starts_with("<DataArray") {
+                let info = ArrayInfo {
+                    section,
+                    name: attr(tag, "Name").unwrap_or_default(),
+                    ty: attr(tag, "type").unwrap_or_default(),
+                    components: attr(tag, "NumberOfComponents")
+                        .and_then(|c| c.parse().ok())
+                        .unwrap_or(1),
+                    offset: attr(tag, "offset")
+                        .and_then(|c| c.parse().ok())
+                        .ok_or_else(|| fail(1, format!("a DataArray has no offset: {tag}")))?,
+                };
+                if section == "PointData" && first_point_array.is_none() {
+                    first_point_array = Some(info.name.clone());
+                }
+                arrays.push(info);
+            }
+            rest = &rest[end..];
+        }
+        Ok(AppendedFile {
+            path,
+            piece,
+            tag_line,
+            data,
+            arrays,
+            first_point_array,
+        })
+    }
+
+    /// A format error at `line`.
+    pub(crate) fn fail(&self, line: u64, message: String) -> ReadError {
+        ReadError::Format {
+            path: self.path.to_owned(),
+            line,
+            message,
+        }
+    }
+
+    /// A format error in the appended data.
+    pub(crate) fn fail_data(&self, message: String) -> ReadError {
+        self.fail(self.tag_line, message)
+    }
+
+    /// The `<Piece>` attribute `key` as a count.
+    pub(crate) fn count(&self, key: &str) -> Result<usize, ReadError> {
+        attr(self.piece, key)
+            .and_then(|v| v.parse().ok())
+            .ok_or_else(|| self.fail(1, format!("the <Piece> has no valid {key}")))
+    }
+
+    /// The name of the first point-data array.
+    pub(crate) fn first_point_array(&self) -> Result<String, ReadError> {
+        self.first_point_array
+            .clone()
+            .ok_or_else(|| self.fail(1, "no point-data array".to_owned()))
+    }
+
+    /// Whether `section` has an array named `name`.
+    pub(crate) fn has(&self, section: &str, name: &str) -> bool {
+        self.arrays
+            .iter()
+            .any(|a| a.section == section && a.name == name)
+    }
+
+    /// The raw bytes of array `name` in `section`, which must be `ty` × `components`.
+    pub(crate) fn array(
+        &self,
+        section: &str,
+        name: &str,
+        ty: &str,
+        components: usize,
+    ) -> Result<&'a [u8], ReadError> {
+        let info = self
+            .arrays
+            .iter()
+            .find(|a| a.section == section && a.name == name)
+            .ok_or_else(|| self.fail(1, format!("no DataArray named {name:?}")))?;
+        if info.ty != ty || info.components != components {
+            return Err(self.fail(
+                1,
+                format!(
+                    "DataArray {name:?} is {} x {}, expected {ty} x {components}",
+                    info.ty, info.components
+                ),
+            ));
+        }
+        let block = self
+            .data
+            .get(info.offset..info.offset + 8)
+            .ok_or_else(|| self.fail_data(format!("DataArray {name:?} lies past the end")))?;
+        let len = u64::from_le_bytes(block.try_into().unwrap_or_default()) as usize;
+        self.data
+            .get(info.offset + 8..info.offset + 8 + len)
+            .ok_or_else(|| self.fail_data(format!("DataArray {name:?} is cut short")))
+    }
+}
+
+/// Little-endian `f64`s.
+pub(crate) fn f64s(raw: &[u8]) -> Vec<f64> {
+    raw.chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().unwrap_or_default()))
+        .collect()
+}
+
+/// Little-endian `i64`s.
+pub(crate) fn i64s(raw: &[u8]) -> Vec<i64> {
+    raw.chunks_exact(8)
+        .map(|c| i64::from_le_bytes(c.try_into().unwrap_or_default()))
+        .collect()
+}
+
 /// Reads a `.vtu` file as [`write_vtu`] writes it: one piece, raw appended `UInt64`-headed
 /// little-endian arrays, `Float64` points and scalar, `Int64` connectivity and offsets,
 /// `UInt8` types, all cells `VTK_TETRA`.
@@ -191,132 +374,31 @@ pub fn read_vtu(path: &Path) -> Result<VtkTetGrid, ReadError> {
         path: path.to_owned(),
         source,
     })?;
-    let fail = |line: u64, message: String| ReadError::Format {
-        path: path.to_owned(),
-        line,
-        message,
-    };
-    let marker = b"<AppendedData encoding=\"raw\">";
-    let tag_at = bytes
-        .windows(marker.len())
-        .position(|w| w == marker)
-        .ok_or_else(|| fail(1, "no raw <AppendedData> block".to_owned()))?;
-    let header = std::str::from_utf8(&bytes[..tag_at])
-        .map_err(|_| fail(1, "the XML header is not UTF-8".to_owned()))?;
-    let tag_line = 1 + header.matches('\n').count() as u64;
-    let underscore = bytes[tag_at + marker.len()..]
-        .iter()
-        .position(|&b| b == b'_')
-        .ok_or_else(|| fail(tag_line, "no '_' starts the appended data".to_owned()))?;
-    let data = &bytes[tag_at + marker.len() + underscore + 1..];
-
-    if !header.contains("type=\"UnstructuredGrid\"")
-        || !header.contains("byte_order=\"LittleEndian\"")
-        || !header.contains("header_type=\"UInt64\"")
-    {
-        return Err(fail(
-            2,
-            "expected a little-endian UnstructuredGrid with header_type=\"UInt64\"".to_owned(),
-        ));
-    }
-    let piece_at = header
-        .find("<Piece ")
-        .ok_or_else(|| fail(1, "no <Piece> element".to_owned()))?;
-    let piece = &header[piece_at..piece_at + header[piece_at..].find('>').unwrap_or(0)];
-    let count = |key: &str| -> Result<usize, ReadError> {
-        attr(piece, key)
-            .and_then(|v| v.parse().ok())
-            .ok_or_else(|| fail(1, format!("the <Piece> has no valid {key}")))
-    };
-    let n = count("NumberOfPoints")?;
-    let m = count("NumberOfCells")?;
-
-    let mut arrays = Vec::new();
-    let mut rest = header;
-    let mut section = "";
-    let mut scalar_name = None;
-    while let Some(at) = rest.find('<') {
-        let end = rest[at..].find('>').map_or(rest.len(), |e| at + e + 1);
-        let tag = &rest[at..end];
-        if let Some(open) = ["PointData", "Points", "Cells"]
-            .into_iter()
-            .find(|s| tag.starts_with(&format!("<{s}")) && !tag.ends_with("/>"))
-        {
-            section = open;
-        } else if tag.starts_with("</") {
-            section = "";
-        } else if tag.starts_with("<DataArray") {
-            let info = ArrayInfo {
-                section,
-                name: attr(tag, "Name").unwrap_or_default(),
-                ty: attr(tag, "type").unwrap_or_default(),
-                components: attr(tag, "NumberOfComponents")
-                    .and_then(|c| c.parse().ok())
-                    .unwrap_or(1),
-                offset: attr(tag, "offset")
-                    .and_then(|c| c.parse().ok())
-                    .ok_or_else(|| fail(1, format!("a DataArray has no offset: {tag}")))?,
-            };
-            if section == "PointData" && scalar_name.is_none() {
-                scalar_name = Some(info.name.clone());
-            }
-            arrays.push(info);
-        }
-        rest = &rest[end..];
-    }
-    let find = |section: &str, name: &str, ty: &str, components: usize| {
-        let info = arrays
-            .iter()
-            .find(|a| a.section == section && a.name == name)
-            .ok_or_else(|| fail(1, format!("no DataArray named {name:?}")))?;
-        if info.ty != ty || info.components != components {
-            return Err(fail(
-                1,
-                format!(
-                    "DataArray {name:?} is {} x {}, expected {ty} x {components}",
-                    info.ty, info.components
-                ),
-            ));
-        }
-        let block = data
-            .get(info.offset..info.offset + 8)
-            .ok_or_else(|| fail(tag_line, format!("DataArray {name:?} lies past the end")))?;
-        let len = u64::from_le_bytes(block.try_into().unwrap_or_default()) as usize;
-        data.get(info.offset + 8..info.offset + 8 + len)
-            .ok_or_else(|| fail(tag_line, format!("DataArray {name:?} is cut short")))
-            .map(<[u8]>::to_vec)
-    };
-    let f64s = |raw: &[u8]| -> Vec<f64> {
-        raw.chunks_exact(8)
-            .map(|c| f64::from_le_bytes(c.try_into().unwrap_or_default()))
-            .collect()
-    };
-    let i64s = |raw: &[u8]| -> Vec<i64> {
-        raw.chunks_exact(8)
-            .map(|c| i64::from_le_bytes(c.try_into().unwrap_or_default()))
-            .collect()
-    };
-
-    let value_name = scalar_name.ok_or_else(|| fail(1, "no point-data array".to_owned()))?;
-    let values = f64s(&find("PointData", &value_name, "Float64", 1)?);
-    let coords = f64s(&find("Points", "Points", "Float64", 3)?);
-    let connectivity = i64s(&find("Cells", "connectivity", "Int64", 1)?);
-    let cell_offsets = i64s(&find("Cells", "offsets", "Int64", 1)?);
-    let types = find("Cells", "types", "UInt8", 1)?;
+    let file = AppendedFile::parse(
+        path,
+        &bytes,
+        "UnstructuredGrid",
+        &["PointData", "Points", "Cells"],
+    )?;
+    let n = file.count("NumberOfPoints")?;
+    let m = file.count("NumberOfCells")?;
+    let value_name = file.first_point_array()?;
+    let values = f64s(file.array("PointData", &value_name, "Float64", 1)?);
+    let coords = f64s(file.array("Points", "Points", "Float64", 3)?);
+    let connectivity = i64s(file.array("Cells", "connectivity", "Int64", 1)?);
+    let cell_offsets = i64s(file.array("Cells", "offsets", "Int64", 1)?);
+    let types = file.array("Cells", "types", "UInt8", 1)?;
     if values.len() != n || coords.len() != 3 * n {
-        return Err(fail(tag_line, format!("expected {n} points and values")));
+        return Err(file.fail_data(format!("expected {n} points and values")));
     }
     if connectivity.len() != 4 * m || cell_offsets.len() != m || types.len() != m {
-        return Err(fail(tag_line, format!("expected {m} tetrahedra")));
+        return Err(file.fail_data(format!("expected {m} tetrahedra")));
     }
     if let Some(k) = types.iter().position(|&t| t != VTK_TETRA) {
-        return Err(fail(
-            tag_line,
-            format!("cell {k} has type {}, not VTK_TETRA", types[k]),
-        ));
+        return Err(file.fail_data(format!("cell {k} has type {}, not VTK_TETRA", types[k])));
     }
     if let Some(k) = (0..m).find(|&k| cell_offsets[k] != 4 * (k as i64 + 1)) {
-        return Err(fail(tag_line, format!("cell {k} does not have 4 vertices")));
+        return Err(file.fail_data(format!("cell {k} does not have 4 vertices")));
     }
     let mut tets = Vec::with_capacity(m);
     for (k, c) in connectivity.chunks_exact(4).enumerate() {
@@ -326,7 +408,7 @@ pub fn read_vtu(path: &Path) -> Result<VtkTetGrid, ReadError> {
                 .ok()
                 .filter(|&v| (v as usize) < n)
                 .ok_or_else(|| {
-                    fail(tag_line, format!("cell {k} has vertex id {v} out of range"))
+                    file.fail_data(format!("cell {k} has vertex id {v} out of range"))
                 })?;
         }
         tets.push(tet);
