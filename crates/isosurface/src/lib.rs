@@ -269,7 +269,7 @@ impl Isosurface {
         0.5 * (p[1] - p[0]).cross(p[2] - p[0]).length()
     }
 
-    /// Total area (summed in triangle order, so it is deterministic).
+    /// Total area (summed in triangle order, so it is deterministic; `0.0` when empty).
     #[must_use]
     pub fn area(&self) -> f64 {
         (0..self.triangles.len())
