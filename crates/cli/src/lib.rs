@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod contour_cmd;
 pub mod input;
 mod mesh_cmd;
 pub mod progress;
@@ -25,6 +26,8 @@ enum Command {
     Mesh(mesh_cmd::MeshArgs),
     /// Render a point cloud or mesh to PNG and/or EXR.
     Render(render_cmd::RenderArgs),
+    /// Extract isosurfaces (marching tetrahedra) and write them (.ply, .vtp or .obj).
+    Contour(contour_cmd::ContourArgs),
 }
 
 /// Runs the command line and maps errors to an exit code: 0 on success, 1 on any error
@@ -35,6 +38,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Mesh(args) => mesh_cmd::run(&args),
         Command::Render(args) => render_cmd::run(&args),
+        Command::Contour(args) => contour_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

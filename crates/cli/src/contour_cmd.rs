@@ -1,0 +1,212 @@
+//! `tetcloud contour`: load a point cloud, tetrahedralize it as `tetcloud mesh` does, extract
+//! isosurfaces by marching tetrahedra and write them as PLY, VTP or OBJ.
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+use tetcloud_delaunay::triangulate_with_progress;
+use tetcloud_io::surface::{write_surface, SurfaceFormat, SurfaceView};
+use tetcloud_isosurface::{Estimator, ExtractOptions, Isosurface, Ties, Topology};
+
+use crate::input::{load_points, InputArgs};
+use crate::progress::Progress;
+
+/// Vertex gradient estimator for the normals (names as on the command line).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum GradientArg {
+    /// Mean of the incident tetrahedra's gradients (the paper's).
+    Average,
+    /// Volume-weighted mean of the incident tetrahedra's gradients.
+    VolumeWeighted,
+    /// Least-squares fit over the vertex's edges (robust on slivers).
+    LeastSquares,
+}
+
+impl From<GradientArg> for Estimator {
+    fn from(g: GradientArg) -> Self {
+        match g {
+            GradientArg::Average => Estimator::Average,
+            GradientArg::VolumeWeighted => Estimator::VolumeWeighted,
+            GradientArg::LeastSquares => Estimator::LeastSquares,
+        }
+    }
+}
+
+impl Default for GradientArg {
+    fn default() -> Self {
+        match Estimator::default() {
+            Estimator::Average => GradientArg::Average,
+            Estimator::VolumeWeighted => GradientArg::VolumeWeighted,
+            Estimator::LeastSquares => GradientArg::LeastSquares,
+        }
+    }
+}
+
+/// What to do with vertices whose value equals an isovalue exactly.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum TiesArg {
+    /// Merge the coincident crossings at such a vertex and drop zero-area triangles, where
+    /// that keeps the surface a manifold.
+    #[default]
+    Collapse,
+    /// Keep the tie rule's surface (value == isovalue counts as above): one vertex per
+    /// crossed edge, some coincident.
+    Keep,
+}
+
+/// Arguments of `tetcloud contour`.
+#[derive(Args, Debug)]
+pub struct ContourArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Isovalue to extract; repeat for several surfaces (`--level 0.3 --level 0.6`). Called
+    /// `--level`, not `--value`, because `--value COLUMN` picks the value column as in the
+    /// other subcommands.
+    #[arg(
+        long = "level",
+        value_name = "C",
+        required = true,
+        allow_negative_numbers = true
+    )]
+    pub levels: Vec<f64>,
+    /// Where to write the surface: `.ply` (binary PLY, single precision), `.vtp` (VTK XML poly
+    /// data, double precision) or `.obj` (Wavefront OBJ text).
+    #[arg(short, long, value_name = "SURFACE.ply|.vtp|.obj")]
+    pub output: PathBuf,
+    /// Vertex gradient estimator for the normals.
+    #[arg(long, value_enum, default_value_t = GradientArg::default())]
+    pub gradient: GradientArg,
+    /// Vertices whose value equals an isovalue exactly.
+    #[arg(long, value_enum, default_value_t = TiesArg::default())]
+    pub ties: TiesArg,
+    /// Print the time of each phase (load, triangulate, extract, write).
+    #[arg(long)]
+    pub timings: bool,
+}
+
+/// One summary line: counts, closedness, Euler characteristic, components, area.
+fn summary(t: &Topology, area: f64) -> String {
+    let shape = if t.triangles == 0 {
+        "empty".to_owned()
+    } else if t.is_closed_manifold() {
+        format!(
+            "closed 2-manifold (Euler characteristic {})",
+            t.euler_characteristic()
+        )
+    } else if t.is_manifold() {
+        format!("open: {} boundary edges", t.boundary_edges)
+    } else {
+        format!(
+            "not a manifold: {} edges in more than two triangles, {} misoriented, {} \
+             duplicate triangles, {} pinched vertices",
+            t.non_manifold_edges, t.misoriented_edges, t.duplicate_triangles, t.pinched_vertices
+        )
+    };
+    format!(
+        "{} triangles, {} vertices, {shape}, {} component{}, area {area:.6}",
+        t.triangles,
+        t.vertices,
+        t.components,
+        if t.components == 1 { "" } else { "s" }
+    )
+}
+
+/// Runs `tetcloud contour`.
+pub fn run(args: &ContourArgs) -> anyhow::Result<()> {
+    // Fail fast, before any work.
+    SurfaceFormat::from_path(&args.output)?;
+    if let Some(c) = args.levels.iter().find(|c| !c.is_finite()) {
+        anyhow::bail!("the isovalue {c} is not a finite number");
+    }
+    let t_load = Instant::now();
+    let mut cloud = load_points(&args.input)?;
+    let load_time = t_load.elapsed();
+
+    let bar = Progress::new(cloud.points.len() as u64, "tetrahedralizing");
+    let points = std::mem::take(&mut cloud.points);
+    let tri = triangulate_with_progress(points, &mut |done, _| bar.set(done as u64))
+        .with_context(|| format!("cannot tetrahedralize {}", args.input.path.display()))?;
+    bar.finish();
+    let values: Vec<f64> = tri
+        .input_index
+        .iter()
+        .map(|&i| cloud.values[i as usize])
+        .collect();
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    for &c in &args.levels {
+        if !(lo..=hi).contains(&c) {
+            eprintln!(
+                "warning: level {c} is outside the data range [{lo}, {hi}] of \"{}\": its \
+                 surface is empty",
+                cloud.value_name
+            );
+        }
+    }
+
+    let t_extract = Instant::now();
+    let options = ExtractOptions {
+        estimator: args.gradient.into(),
+        ties: match args.ties {
+            TiesArg::Collapse => Ties::Collapse,
+            TiesArg::Keep => Ties::Keep,
+        },
+    };
+    let bar = Progress::new(tri.mesh.num_tets() as u64, "contouring");
+    let surface = Isosurface::extract_with(&tri.mesh, &values, &args.levels, &options)
+        .context("cannot extract the isosurface")?;
+    bar.finish();
+    let extract_time = t_extract.elapsed();
+
+    let t_write = Instant::now();
+    write_surface(
+        &args.output,
+        &SurfaceView {
+            positions: &surface.positions,
+            normals: &surface.normals,
+            values: &surface.values,
+            value_name: &cloud.value_name,
+            triangles: &surface.triangles,
+        },
+    )?;
+    let write_time = t_write.elapsed();
+
+    eprintln!(
+        "{} points -> {} tetrahedra -> {} level{}",
+        tri.mesh.num_vertices(),
+        tri.mesh.num_tets(),
+        args.levels.len(),
+        if args.levels.len() == 1 { "" } else { "s" }
+    );
+    if args.levels.len() > 1 {
+        for (k, c) in args.levels.iter().enumerate() {
+            let range = surface.level_triangles(k);
+            let area = range
+                .clone()
+                .map(|t| surface.triangle_area(t))
+                .fold(0.0, |a, b| a + b);
+            eprintln!("  level {c}: {}", summary(&surface.level_topology(k), area));
+        }
+    }
+    eprintln!(
+        "wrote {}: {}",
+        args.output.display(),
+        summary(&surface.topology(), surface.area())
+    );
+    if args.timings {
+        let secs = |d: Duration| d.as_secs_f64();
+        println!("load: {:.6} s", secs(load_time));
+        println!(
+            "triangulate: {:.6} s",
+            secs(tri.sort_time + tri.insert_time)
+        );
+        println!("extract: {:.6} s", secs(extract_time));
+        println!("write: {:.6} s", secs(write_time));
+    }
+    Ok(())
+}
