@@ -22,9 +22,10 @@
 //!   vertex `b` all lie at `b` itself, so the perturbed surface has coincident vertices and
 //!   zero-area triangles there (and a closed surface of zero size around a local maximum whose
 //!   value is the isovalue). Those crossings are merged into one vertex at `b` and degenerate
-//!   triangles dropped, cluster by cluster, unless a merge would break the manifold (where the
-//!   exact level set is itself pinched, e.g. a saddle at the isovalue: there the zero-area
-//!   triangles stay). [`Ties::Keep`] returns the perturbed surface unchanged.
+//!   triangles dropped, cluster by cluster, unless a merge would break the manifold: where the
+//!   exact level set is itself pinched (e.g. the apex of a cone `x² + y² = z²` at a lattice
+//!   vertex) the crossings stay apart, coincident, one on each sheet (with the zero-area
+//!   triangles between them, if any). [`Ties::Keep`] returns the perturbed surface unchanged.
 //! * **Welding.** A crossing is keyed by its mesh edge (the vertex pair, smaller id first);
 //!   keys of all crossed tetrahedra are sorted and deduplicated, and a vertex's id is its key's
 //!   rank. One vertex per crossed mesh edge per isovalue, shared by every tetrahedron around

@@ -8,8 +8,8 @@
 //! (an edge in more than two triangles or traversed twice in one direction, two triangles on
 //! the same vertices, a vertex whose triangles form more than one fan): that happens where the
 //! exact level set itself is not a manifold, e.g. at a saddle whose value is the isovalue. There
-//! the tie rule's zero-area triangles are kept, so the output is always a manifold wherever the
-//! un-collapsed surface is. Undoing only ever shrinks the set of merged clusters, so the loop
+//! the tie rule's coincident crossings (and any zero-area triangles between them) are kept, so
+//! the output is a manifold wherever the un-collapsed surface is. Undoing only ever shrinks the set of merged clusters, so the loop
 //! ends; it is sequential and ordered, so the result is deterministic.
 
 use crate::extract::LevelSurface;

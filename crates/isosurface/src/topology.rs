@@ -240,3 +240,68 @@ impl Analysis {
             && self.pinched.is_empty()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The outward boundary of the tetrahedron on `v`.
+    fn tet(v: [u32; 4]) -> Vec<[u32; 3]> {
+        let [a, b, c, d] = v;
+        vec![[a, c, b], [a, b, d], [a, d, c], [b, c, d]]
+    }
+
+    #[test]
+    fn finds_each_kind_of_defect() {
+        let closed = Topology::of(&tet([0, 1, 2, 3]));
+        assert!(closed.is_closed_manifold());
+        assert_eq!((closed.vertices, closed.edges, closed.triangles), (4, 6, 4));
+
+        // Two spheres sharing one vertex: a pinch, every edge still fine.
+        let mut pinched = tet([0, 1, 2, 3]);
+        pinched.extend(tet([3, 4, 5, 6]));
+        let t = Topology::of(&pinched);
+        assert_eq!(
+            (t.pinched_vertices, t.non_manifold_edges, t.boundary_edges),
+            (1, 0, 0)
+        );
+        assert_eq!(t.components, 1);
+        assert!(!t.is_manifold());
+
+        // A flipped triangle: its three edges are traversed twice in one direction.
+        let mut flipped = tet([0, 1, 2, 3]);
+        flipped[0].swap(1, 2);
+        let t = Topology::of(&flipped);
+        assert_eq!(t.misoriented_edges, 3);
+
+        // Three triangles on one edge.
+        let t = Topology::of(&[[0, 1, 2], [1, 0, 3], [0, 1, 4]]);
+        assert_eq!((t.non_manifold_edges, t.boundary_edges), (1, 6));
+
+        // A repeated triangle, and one with a repeated vertex.
+        let t = Topology::of(&[[0, 1, 2], [2, 1, 0], [0, 0, 1]]);
+        assert_eq!(t.duplicate_triangles, 2);
+
+        // An open disc: boundary edges only.
+        let t = Topology::of(&[[0, 1, 2], [0, 2, 3]]);
+        assert!(t.is_manifold() && !t.is_closed_manifold());
+        assert_eq!((t.boundary_edges, t.euler_characteristic()), (4, 1));
+
+        // A torus: 3×3 grid with wrap-around.
+        let id = |i: u32, j: u32| (i % 3) * 3 + j % 3;
+        let torus: Vec<[u32; 3]> = (0..3)
+            .flat_map(|i| {
+                (0..3).flat_map(move |j| {
+                    [
+                        [id(i, j), id(i + 1, j), id(i + 1, j + 1)],
+                        [id(i, j), id(i + 1, j + 1), id(i, j + 1)],
+                    ]
+                })
+            })
+            .collect();
+        let t = Topology::of(&torus);
+        assert!(t.is_closed_manifold(), "{t:?}");
+        assert_eq!(t.euler_characteristic(), 0);
+        assert_eq!(Topology::of(&[]), Topology::default());
+    }
+}

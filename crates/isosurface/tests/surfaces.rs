@@ -435,6 +435,7 @@ fn a_maximum_at_the_isovalue_leaves_nothing_after_collapse() {
 fn a_saddle_at_the_isovalue_stays_manifold() {
     // x² + y² − z² = 0 is a double cone, pinched at the origin (a tie).
     let mesh = kuhn(10);
+    let origin = mesh.points.iter().position(|p| *p == DVec3::ZERO).unwrap() as u32;
     let f: Vec<f64> = mesh
         .points
         .iter()
@@ -452,6 +453,20 @@ fn a_saddle_at_the_isovalue_stays_manifold() {
         assert_eq!(ind.defects, 0, "{ties:?}");
         assert!(t.boundary_edges > 0);
         assert!(interpolated_error(&mesh, &f, &s) <= ROUNDING);
+        let zero_area = (0..s.num_triangles())
+            .filter(|&t| s.triangle_area(t) == 0.0)
+            .count();
+        let collapsed = s.vertex_edges.iter().filter(|e| e[0] == e[1]).count();
+        println!("{ties:?}: {zero_area} zero-area triangles, {collapsed} collapsed ties");
+        if ties == Ties::Collapse {
+            // The other ties on the cone merge; the apex's two crossings (one on each nappe,
+            // on the edges to (0, 0, ±1)) would pinch, so they stay apart, both at the origin.
+            assert_eq!(zero_area, 0);
+            assert!(collapsed > 0);
+            assert!(!s.vertex_edges.contains(&[origin, origin]));
+            let at_apex = s.positions.iter().filter(|p| **p == DVec3::ZERO).count();
+            assert_eq!(at_apex, 2);
+        }
     }
 }
 
