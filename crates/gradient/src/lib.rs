@@ -74,6 +74,11 @@
 //!
 //! Work is split into a fixed number of chunks of tetrahedra, each accumulating into its own
 //! per-vertex buffer, summed in chunk order: results are bit-identical at any thread count.
+//!
+//! [`vertex_gradients_at`] estimates only some vertices (an isosurface needs the ends of its
+//! crossed edges): the same chunks and the same additions in the same order, into buffers for
+//! those vertices alone, skipping tetrahedra that touch none of them, so each gradient is
+//! bit-identical to [`vertex_gradients`]'s.
 
 use rayon::prelude::*;
 use tetcloud_geom::{DVec3, TetMesh};
@@ -117,6 +122,14 @@ pub enum GradientError {
     NonFinitePoint {
         /// The vertex.
         vertex: usize,
+    },
+    /// A vertex asked for does not exist.
+    #[error("vertex {vertex} was asked for, but the mesh has {num_vertices} vertices")]
+    VertexOutOfRange {
+        /// The vertex id.
+        vertex: u32,
+        /// Number of vertices.
+        num_vertices: usize,
     },
     /// A tetrahedron names a vertex that does not exist.
     #[error("tetrahedron {tet} names vertex {vertex}, but the mesh has {num_vertices} vertices")]
@@ -192,26 +205,90 @@ pub fn tet_gradients(mesh: &TetMesh, values: &[f64]) -> Result<Vec<DVec3>, Gradi
         .collect())
 }
 
-/// Runs `per_tet(t, accumulator)` over all tetrahedra in [`ACC_CHUNKS`] fixed chunks, each with
-/// its own per-vertex accumulator of `[f64; K]`, and sums the chunks in order.
+/// Which vertices are estimated: all, or a subset numbered by slots.
+#[derive(Clone, Copy)]
+enum Targets<'a> {
+    /// Every vertex, slot = vertex id.
+    All,
+    /// `slots[v]` is vertex `v`'s slot, or `u32::MAX` if it is not estimated; `count` slots.
+    Some { slots: &'a [u32], count: usize },
+}
+
+impl Targets<'_> {
+    fn count(self, mesh: &TetMesh) -> usize {
+        match self {
+            Targets::All => mesh.points.len(),
+            Targets::Some { count, .. } => count,
+        }
+    }
+
+    /// The slot of vertex `v`, if it is estimated.
+    #[inline]
+    fn slot(self, v: u32) -> Option<usize> {
+        match self {
+            Targets::All => Some(v as usize),
+            Targets::Some { slots, .. } => {
+                let s = slots[v as usize];
+                (s != u32::MAX).then_some(s as usize)
+            }
+        }
+    }
+
+    /// Whether tetrahedron `tet` touches an estimated vertex.
+    #[inline]
+    fn touches(self, tet: &[u32; 4]) -> bool {
+        match self {
+            Targets::All => true,
+            Targets::Some { slots, .. } => tet.iter().any(|&v| slots[v as usize] != u32::MAX),
+        }
+    }
+}
+
+/// A per-slot accumulator of `[f64; K]`.
+struct Acc<'a, const K: usize> {
+    data: Vec<[f64; K]>,
+    targets: Targets<'a>,
+}
+
+impl<const K: usize> Acc<'_, K> {
+    /// Adds `x` to vertex `v`'s sums, if it is estimated.
+    #[inline]
+    fn add(&mut self, v: u32, x: [f64; K]) {
+        if let Some(s) = self.targets.slot(v) {
+            for (a, x) in self.data[s].iter_mut().zip(x) {
+                *a += x;
+            }
+        }
+    }
+}
+
+/// Runs `per_tet(t, accumulator)` over all tetrahedra (that touch a target) in [`ACC_CHUNKS`]
+/// fixed chunks, each with its own per-slot accumulator of `[f64; K]`, and sums the chunks in
+/// order.
 fn accumulate<const K: usize>(
     mesh: &TetMesh,
-    per_tet: impl Fn(usize, &mut [[f64; K]]) + Sync,
+    targets: Targets<'_>,
+    per_tet: impl Fn(usize, &mut Acc<'_, K>) + Sync,
 ) -> Vec<[f64; K]> {
-    let nv = mesh.points.len();
+    let n = targets.count(mesh);
     let nt = mesh.tets.len();
     let chunk = nt.div_ceil(ACC_CHUNKS).max(1);
     let parts: Vec<Vec<[f64; K]>> = (0..ACC_CHUNKS)
         .into_par_iter()
         .map(|c| {
-            let mut acc = vec![[0.0; K]; nv];
+            let mut acc = Acc {
+                data: vec![[0.0; K]; n],
+                targets,
+            };
             for t in (c * chunk).min(nt)..((c + 1) * chunk).min(nt) {
-                per_tet(t, &mut acc);
+                if targets.touches(&mesh.tets[t]) {
+                    per_tet(t, &mut acc);
+                }
             }
-            acc
+            acc.data
         })
         .collect();
-    let mut out = vec![[0.0; K]; nv];
+    let mut out = vec![[0.0; K]; n];
     out.par_iter_mut().enumerate().for_each(|(v, o)| {
         for part in &parts {
             for k in 0..K {
@@ -244,16 +321,76 @@ pub fn vertex_gradients(
     estimator: Estimator,
 ) -> Result<Vec<DVec3>, GradientError> {
     check(mesh, values)?;
-    Ok(match estimator {
-        Estimator::Average => averaged(mesh, values, false),
-        Estimator::VolumeWeighted => averaged(mesh, values, true),
-        Estimator::LeastSquares => least_squares(mesh, values),
-    })
+    Ok(estimate(mesh, values, estimator, Targets::All))
+}
+
+fn estimate(
+    mesh: &TetMesh,
+    values: &[f64],
+    estimator: Estimator,
+    targets: Targets<'_>,
+) -> Vec<DVec3> {
+    match estimator {
+        Estimator::Average => averaged(mesh, values, false, targets),
+        Estimator::VolumeWeighted => averaged(mesh, values, true, targets),
+        Estimator::LeastSquares => least_squares(mesh, values, targets),
+    }
+}
+
+/// The gradient estimates of [`vertex_gradients`] at `vertices` only, in their order
+/// (repeats allowed), bit for bit the same; a pass over the mesh that skips tetrahedra
+/// touching none of them.
+///
+/// # Errors
+///
+/// As [`vertex_gradients`], and [`GradientError::VertexOutOfRange`].
+///
+/// ```
+/// use tetcloud_geom::{DVec3, TetMesh};
+/// use tetcloud_gradient::{vertex_gradients, vertex_gradients_at, Estimator};
+/// let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// let mesh = TetMesh::from_tets(p, vec![[0, 1, 2, 3], [1, 4, 2, 3]]);
+/// let f: Vec<f64> = mesh.points.iter().map(|p| p.x * p.x + p.y).collect();
+/// let all = vertex_gradients(&mesh, &f, Estimator::LeastSquares).unwrap();
+/// let some = vertex_gradients_at(&mesh, &f, Estimator::LeastSquares, &[4, 1, 4]).unwrap();
+/// assert_eq!(some, vec![all[4], all[1], all[4]]);
+/// ```
+pub fn vertex_gradients_at(
+    mesh: &TetMesh,
+    values: &[f64],
+    estimator: Estimator,
+    vertices: &[u32],
+) -> Result<Vec<DVec3>, GradientError> {
+    check(mesh, values)?;
+    let nv = mesh.points.len();
+    let mut slots = vec![u32::MAX; nv];
+    let mut count = 0u32;
+    for &v in vertices {
+        let slot = slots
+            .get_mut(v as usize)
+            .ok_or(GradientError::VertexOutOfRange {
+                vertex: v,
+                num_vertices: nv,
+            })?;
+        if *slot == u32::MAX {
+            *slot = count;
+            count += 1;
+        }
+    }
+    let targets = Targets::Some {
+        slots: &slots,
+        count: count as usize,
+    };
+    let g = estimate(mesh, values, estimator, targets);
+    Ok(vertices
+        .iter()
+        .map(|&v| g[slots[v as usize] as usize])
+        .collect())
 }
 
 /// Weighted mean of incident tet gradients; weight 1 or the tet's |volume|, 0 if flat.
-fn averaged(mesh: &TetMesh, values: &[f64], by_volume: bool) -> Vec<DVec3> {
-    let acc = accumulate::<4>(mesh, |t, acc| {
+fn averaged(mesh: &TetMesh, values: &[f64], by_volume: bool, targets: Targets<'_>) -> Vec<DVec3> {
+    let acc = accumulate::<4>(mesh, targets, |t, acc| {
         let tet = &mesh.tets[t];
         let p = tet.map(|v| mesh.points[v as usize]);
         let Some(g) = tet_gradient(p, tet_values(values, tet)) else {
@@ -265,11 +402,7 @@ fn averaged(mesh: &TetMesh, values: &[f64], by_volume: bool) -> Vec<DVec3> {
             1.0
         };
         for &v in tet {
-            let a = &mut acc[v as usize];
-            a[0] += w * g.x;
-            a[1] += w * g.y;
-            a[2] += w * g.z;
-            a[3] += w;
+            acc.add(v, [w * g.x, w * g.y, w * g.z, w]);
         }
     });
     acc.par_iter()
@@ -285,9 +418,9 @@ fn averaged(mesh: &TetMesh, values: &[f64], by_volume: bool) -> Vec<DVec3> {
 
 /// Least squares over edges (see the crate docs): accumulates the normal matrix (6 entries),
 /// the right-hand side (3) per vertex, then solves.
-fn least_squares(mesh: &TetMesh, values: &[f64]) -> Vec<DVec3> {
+fn least_squares(mesh: &TetMesh, values: &[f64], targets: Targets<'_>) -> Vec<DVec3> {
     const EDGES: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
-    let acc = accumulate::<9>(mesh, |t, acc| {
+    let acc = accumulate::<9>(mesh, targets, |t, acc| {
         let tet = &mesh.tets[t];
         for (i, j) in EDGES {
             let (vi, vj) = (tet[i] as usize, tet[j] as usize);
@@ -311,13 +444,11 @@ fn least_squares(mesh: &TetMesh, values: &[f64]) -> Vec<DVec3> {
             ];
             // The edge seen from either end gives the same terms (both signs flip).
             for v in [vi, vj] {
-                for (a, x) in acc[v].iter_mut().zip(m) {
-                    *a += x;
-                }
+                acc.add(v as u32, m);
             }
         }
     });
-    let fallback = || averaged(mesh, values, true);
+    let fallback = || averaged(mesh, values, true, targets);
     let mut fallback_cache: Option<Vec<DVec3>> = None;
     let solved: Vec<Option<DVec3>> = acc.par_iter().map(solve_sym3).collect();
     solved

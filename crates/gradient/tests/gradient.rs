@@ -7,7 +7,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use tetcloud_geom::{DVec3, TetMesh, NO_NEIGHBOR};
 use tetcloud_gradient::{
-    normal_from_gradient, tet_gradients, vertex_gradients, vertex_normals, Estimator, GradientError,
+    normal_from_gradient, tet_gradients, vertex_gradients, vertex_gradients_at, vertex_normals,
+    Estimator, GradientError,
 };
 use tetcloud_testkit::random_points;
 
@@ -388,5 +389,48 @@ proptest! {
         let c = c / scale;
         let d = -c.dot(DVec3::splat(offset * scale));
         check_linear(&mesh, c, d, 1e-12);
+    }
+}
+
+/// Estimating a subset of the vertices gives the same bits as estimating all, for every
+/// estimator, on a random Delaunay mesh, a lattice and a tiny mesh; ids out of range are an
+/// error.
+#[test]
+fn subset_estimates_are_bit_identical() {
+    let meshes = [
+        delaunay(random_points(0x5b5e7, 3000, 1.0, DVec3::ZERO)),
+        kuhn(DVec3::splat(-1.0), DVec3::ONE, [9, 8, 7]),
+        TetMesh::from_tets(
+            vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE],
+            vec![[0, 1, 2, 3], [1, 4, 2, 3]],
+        ),
+    ];
+    for mesh in &meshes {
+        let f: Vec<f64> = mesh
+            .points
+            .iter()
+            .map(|p| (3.0 * p.x).sin() + p.y * p.z)
+            .collect();
+        let n = mesh.num_vertices() as u32;
+        let subset: Vec<u32> = (0..n)
+            .filter(|v| v % 7 == 3 || v % 11 == 0)
+            .chain([0, 0])
+            .collect();
+        for e in ESTIMATORS {
+            let all = vertex_gradients(mesh, &f, e).unwrap();
+            let some = vertex_gradients_at(mesh, &f, e, &subset).unwrap();
+            let bits = |g: &DVec3| g.to_array().map(f64::to_bits);
+            for (v, g) in subset.iter().zip(&some) {
+                assert_eq!(bits(g), bits(&all[*v as usize]), "{e:?} vertex {v}");
+            }
+            assert!(vertex_gradients_at(mesh, &f, e, &[]).unwrap().is_empty());
+        }
+        assert_eq!(
+            vertex_gradients_at(mesh, &f, Estimator::Average, &[n]),
+            Err(GradientError::VertexOutOfRange {
+                vertex: n,
+                num_vertices: n as usize
+            })
+        );
     }
 }
