@@ -1,5 +1,6 @@
 //! `tetcloud contour`: load a point cloud, tetrahedralize it as `tetcloud mesh` does, extract
-//! isosurfaces by marching tetrahedra and write them as PLY, VTP or OBJ.
+//! isosurfaces by marching tetrahedra and write them as PLY, VTP or OBJ. The tetrahedralization
+//! shows a progress bar for big inputs on a terminal (as in `tetcloud mesh`).
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -157,10 +158,9 @@ pub fn run(args: &ContourArgs) -> anyhow::Result<()> {
             TiesArg::Keep => Ties::Keep,
         },
     };
-    let bar = Progress::new(tri.mesh.num_tets() as u64, "contouring");
+    // No bar here: extraction takes a fraction of a second even on a million tetrahedra.
     let surface = Isosurface::extract_with(&tri.mesh, &values, &args.levels, &options)
         .context("cannot extract the isosurface")?;
-    bar.finish();
     let extract_time = t_extract.elapsed();
 
     let t_write = Instant::now();

@@ -7,9 +7,10 @@ usage: vtk_contour.py points MESH_DIR N        write MESH_DIR/points.csv: N seed
 
 `time` prints one line per filter: `<name>: <seconds> s, <triangles> triangles, <points> points`.
 Each run marks the filter modified and calls Update(), so reading the file is not timed.
-vtkContourFilter runs with its defaults (point merging on; VTK 9 hands unstructured grids of
-linear cells to its fast linear-grid path); vtkContour3DLinearGrid runs with merged points and
-computed normals, the closest match to `tetcloud contour` (welded vertices, vertex normals).
+vtkContourFilter runs with its defaults (points merged; its normals are computed only for image
+data, so none here). vtkContour3DLinearGrid, which VTK 9 can delegate unstructured grids of
+linear cells to, runs with computed normals (it always merges points since 9.7): the closest
+match to `tetcloud contour`, which welds vertices and interpolates gradient normals.
 """
 import random
 import sys
@@ -59,8 +60,7 @@ def time_filters(path, level, runs):
     lg = vtk.vtkContour3DLinearGrid()
     lg.SetInputData(grid)
     lg.SetValue(0, level)
-    lg.MergePointsOn()
-    lg.ComputeNormalsOn()
+    lg.SetComputeNormals(True)
     lg.SetInputArrayToProcess(0, 0, 0, vtk.vtkDataObject.FIELD_ASSOCIATION_POINTS, name)
     timed("vtkContour3DLinearGrid", lg, runs)
 

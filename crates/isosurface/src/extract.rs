@@ -66,14 +66,27 @@ pub(crate) fn crossing(
     (p[0] + (p[1] - p[0]) * t, g[0] + (g[1] - g[0]) * t, None)
 }
 
-/// Extracts the level `c` (see the crate docs); `Err` with the vertex count when the surface
-/// would have more vertices than `u32` ids can number.
-pub(crate) fn extract_level(
-    mesh: &TetMesh,
-    values: &[f64],
-    gradients: &[DVec3],
-    c: f64,
-) -> Result<LevelSurface, usize> {
+/// The combinatorial part of one level: the crossed mesh edges (sorted keys) and the
+/// triangles as indices into them, with their tetrahedra.
+pub(crate) struct Crossings {
+    /// Keys of the crossed edges ([`edge_key`]), sorted and distinct: vertex `i` of the
+    /// surface lies on edge `keys[i]`.
+    pub(crate) keys: Vec<u64>,
+    triangles: Vec<[u32; 3]>,
+    tets: Vec<u32>,
+}
+
+impl Crossings {
+    /// The two mesh vertices of every crossed edge.
+    pub(crate) fn endpoints(&self) -> impl Iterator<Item = u32> + '_ {
+        self.keys.iter().flat_map(|&k| [(k >> 32) as u32, k as u32])
+    }
+}
+
+/// Classifies the tetrahedra against level `c`, triangulates the crossed ones by the case
+/// table and welds their corners by mesh edge (see the crate docs); `Err` with the vertex count
+/// when the surface would have more vertices than `u32` ids can number.
+pub(crate) fn crossings(mesh: &TetMesh, values: &[f64], c: f64) -> Result<Crossings, usize> {
     // Triangles as edge keys, in tetrahedron order (an ordered parallel collect).
     let keyed: Vec<([u64; 3], u32)> = mesh
         .tets
@@ -103,7 +116,6 @@ pub(crate) fn extract_level(
     if keys.len() > u32::MAX as usize {
         return Err(keys.len());
     }
-
     let (triangles, tets): (Vec<[u32; 3]>, Vec<u32>) = keyed
         .par_iter()
         .map(|(k, t)| {
@@ -111,8 +123,24 @@ pub(crate) fn extract_level(
             (ids, *t)
         })
         .unzip();
+    Ok(Crossings {
+        keys,
+        triangles,
+        tets,
+    })
+}
 
-    let placed: Vec<(DVec3, DVec3, [u32; 2], Option<u32>)> = keys
+/// Places the crossings of level `c` on their edges, with the vertex gradients `gradient(v)`
+/// interpolated to them.
+pub(crate) fn place(
+    mesh: &TetMesh,
+    values: &[f64],
+    c: f64,
+    crossings: Crossings,
+    gradient: &(impl Fn(u32) -> DVec3 + Sync),
+) -> LevelSurface {
+    let placed: Vec<(DVec3, DVec3, [u32; 2], Option<u32>)> = crossings
+        .keys
         .par_iter()
         .map(|&key| {
             let e = [(key >> 32) as u32, key as u32];
@@ -120,7 +148,7 @@ pub(crate) fn extract_level(
             let (p, g, end) = crossing(
                 [mesh.points[a], mesh.points[b]],
                 [values[a], values[b]],
-                [gradients[a], gradients[b]],
+                e.map(gradient),
                 c,
             );
             (p, g, e, end.map(|k| e[k]))
@@ -131,8 +159,8 @@ pub(crate) fn extract_level(
         gradients: Vec::with_capacity(placed.len()),
         edges: Vec::with_capacity(placed.len()),
         pinned: Vec::with_capacity(placed.len()),
-        triangles,
-        tets,
+        triangles: crossings.triangles,
+        tets: crossings.tets,
     };
     for (p, g, e, pin) in placed {
         s.positions.push(p);
@@ -140,5 +168,5 @@ pub(crate) fn extract_level(
         s.edges.push(e);
         s.pinned.push(pin);
     }
-    Ok(s)
+    s
 }

@@ -50,8 +50,11 @@
 //!   normals are sequential. The output is bit-identical at any thread count.
 //!
 //! Cost per level: one pass over the tetrahedra (four value comparisons each), then work
-//! proportional to the number of crossed tetrahedra `k` (`O(k log k)` for the sort). Estimating
-//! vertex gradients is one more pass over the mesh (see `tetcloud-gradient`).
+//! proportional to the number of crossed tetrahedra `k` (`O(k log k)` for the sort). Vertex
+//! gradients are estimated only at the ends of crossed edges
+//! ([`tetcloud_gradient::vertex_gradients_at`], bit-identical to estimating every vertex): one
+//! more pass over the mesh, for all levels together, that does work only for the tetrahedra
+//! touching those vertices.
 
 mod cases;
 mod extract;
@@ -61,7 +64,7 @@ pub mod topology;
 use rayon::prelude::*;
 use tetcloud_geom::{simplex::tet_gradient, DVec3, TetMesh};
 pub use tetcloud_gradient::Estimator;
-use tetcloud_gradient::{normal_from_gradient, vertex_gradients, GradientError};
+use tetcloud_gradient::{normal_from_gradient, vertex_gradients_at, GradientError};
 
 pub use topology::Topology;
 
@@ -224,8 +227,17 @@ impl Isosurface {
         options: &ExtractOptions,
     ) -> Result<Self, IsosurfaceError> {
         check(mesh, values, levels)?;
-        let gradients = vertex_gradients(mesh, values, options.estimator)?;
-        build(mesh, values, levels, &gradients, options.ties)
+        let crossings = all_crossings(mesh, values, levels)?;
+        // Gradients only at the ends of crossed edges: one pass over the mesh for all levels.
+        let mut needed: Vec<u32> = crossings.iter().flat_map(|x| x.endpoints()).collect();
+        needed.par_sort_unstable();
+        needed.dedup();
+        let gradients = vertex_gradients_at(mesh, values, options.estimator, &needed)?;
+        let gradient = |v: u32| match needed.binary_search(&v) {
+            Ok(i) => gradients[i],
+            Err(_) => DVec3::ZERO, // never asked: every endpoint is in `needed`
+        };
+        build(mesh, values, levels, crossings, &gradient, options.ties)
     }
 
     /// As [`extract`](Self::extract), with vertex gradients the caller already has (one per
@@ -248,7 +260,15 @@ impl Isosurface {
                 got: gradients.len(),
             });
         }
-        build(mesh, values, levels, gradients, ties)
+        let crossings = all_crossings(mesh, values, levels)?;
+        build(
+            mesh,
+            values,
+            levels,
+            crossings,
+            &|v| gradients[v as usize],
+            ties,
+        )
     }
 
     /// Number of vertices.
@@ -336,21 +356,36 @@ fn check(mesh: &TetMesh, values: &[f64], levels: &[f64]) -> Result<(), Isosurfac
     })
 }
 
-/// Extracts every level and concatenates them.
+/// The crossings of every level.
+fn all_crossings(
+    mesh: &TetMesh,
+    values: &[f64],
+    levels: &[f64],
+) -> Result<Vec<extract::Crossings>, IsosurfaceError> {
+    levels
+        .iter()
+        .map(|&c| {
+            extract::crossings(mesh, values, c)
+                .map_err(|vertices| IsosurfaceError::TooLarge { level: c, vertices })
+        })
+        .collect()
+}
+
+/// Places, collapses and orients every level and concatenates them.
 fn build(
     mesh: &TetMesh,
     values: &[f64],
     levels: &[f64],
-    gradients: &[DVec3],
+    crossings: Vec<extract::Crossings>,
+    gradient: &(impl Fn(u32) -> DVec3 + Sync),
     ties: Ties,
 ) -> Result<Isosurface, IsosurfaceError> {
     let mut out = Isosurface {
         levels: levels.to_vec(),
         ..Isosurface::default()
     };
-    for (k, &c) in levels.iter().enumerate() {
-        let mut s = extract::extract_level(mesh, values, gradients, c)
-            .map_err(|vertices| IsosurfaceError::TooLarge { level: c, vertices })?;
+    for (k, (&c, crossings)) in levels.iter().zip(crossings).enumerate() {
+        let mut s = extract::place(mesh, values, c, crossings, gradient);
         if ties == Ties::Collapse {
             ties::collapse(&mut s);
         }

@@ -617,3 +617,25 @@ proptest! {
         prop_assert!(interpolated_error(&mesh, &f, &s) <= ROUNDING);
     }
 }
+
+#[test]
+fn estimating_only_the_needed_gradients_changes_no_bit() {
+    let mesh = delaunay(random_points(10, 6000, 1.0, DVec3::ZERO));
+    let f = sphere_field(&mesh);
+    for estimator in [
+        Estimator::Average,
+        Estimator::VolumeWeighted,
+        Estimator::LeastSquares,
+    ] {
+        let all = tetcloud_gradient::vertex_gradients(&mesh, &f, estimator).unwrap();
+        let given =
+            Isosurface::extract_with_gradients(&mesh, &f, &[0.2, 0.5], &all, Ties::Collapse)
+                .unwrap();
+        let options = ExtractOptions {
+            estimator,
+            ties: Ties::Collapse,
+        };
+        let estimated = Isosurface::extract_with(&mesh, &f, &[0.2, 0.5], &options).unwrap();
+        assert!(bits(&given) == bits(&estimated), "{estimator:?}");
+    }
+}
