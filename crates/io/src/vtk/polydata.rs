@@ -6,9 +6,9 @@ use std::path::Path;
 
 use tetcloud_geom::DVec3;
 
-use super::xml::{escape_attr, f64s, i64s, AppendedFile};
-use super::ReadError;
+use super::xml::escape_attr;
 use crate::atomic_write;
+use crate::error::{Format, Location, Problem, ReadError};
 use crate::surface::{io_error, validate, SurfaceError, SurfaceView};
 
 /// A triangle surface as read back from a `.vtp` file.
@@ -156,8 +156,196 @@ pub fn write_vtp(path: &Path, surface: &SurfaceView<'_>) -> Result<(), SurfaceEr
     .map_err(io_error(path))
 }
 
+/// One `<DataArray …/>` of the header: section, name, type, components, offset.
+struct ArrayInfo {
+    section: &'static str,
+    name: String,
+    ty: String,
+    components: usize,
+    offset: usize,
+}
+
+/// The value of attribute `key` in the tag text `tag`, unescaped.
+fn attr(tag: &str, key: &str) -> Option<String> {
+    let pattern = format!(" {key}=\"");
+    let start = tag.find(&pattern)? + pattern.len();
+    let len = tag[start..].find('"')?;
+    Some(
+        tag[start..start + len]
+            .replace("&lt;", "<")
+            .replace("&gt;", ">")
+            .replace("&quot;", "\"")
+            .replace("&apos;", "'")
+            .replace("&amp;", "&"),
+    )
+}
+
+/// A `.vtp` file as [`write_vtp`] writes it: one piece, raw appended `UInt64`-headed
+/// little-endian arrays.
+struct PolyFile<'a> {
+    path: &'a Path,
+    piece: &'a str,
+    /// Byte offset of the appended data (after the `_`).
+    data_at: usize,
+    data: &'a [u8],
+    arrays: Vec<ArrayInfo>,
+}
+
+impl<'a> PolyFile<'a> {
+    fn error(path: &Path, at: Location, expected: &str, found: String) -> ReadError {
+        ReadError::Format {
+            path: path.to_owned(),
+            format: Format::Vtu,
+            at,
+            problem: Problem::Unexpected {
+                expected: expected.to_owned(),
+                found,
+            },
+        }
+    }
+
+    fn fail(&self, expected: &str, found: String) -> ReadError {
+        Self::error(
+            self.path,
+            Location::Byte(self.data_at as u64),
+            expected,
+            found,
+        )
+    }
+
+    fn parse(path: &'a Path, bytes: &'a [u8]) -> Result<Self, ReadError> {
+        let head = |expected: &str, found: &str| {
+            Self::error(path, Location::Line(1), expected, found.to_owned())
+        };
+        let marker = b"<AppendedData encoding=\"raw\">";
+        let tag_at = bytes
+            .windows(marker.len())
+            .position(|w| w == marker)
+            .ok_or_else(|| head("a raw <AppendedData> block", "none"))?;
+        let header = std::str::from_utf8(&bytes[..tag_at])
+            .map_err(|_| head("a UTF-8 XML header", "other bytes"))?;
+        let underscore = bytes[tag_at + marker.len()..]
+            .iter()
+            .position(|&b| b == b'_')
+            .ok_or_else(|| head("'_' before the appended data", "none"))?;
+        let data_at = tag_at + marker.len() + underscore + 1;
+        if !header.contains("type=\"PolyData\"")
+            || !header.contains("byte_order=\"LittleEndian\"")
+            || !header.contains("header_type=\"UInt64\"")
+        {
+            return Err(head(
+                "a little-endian PolyData with header_type=\"UInt64\"",
+                "another <VTKFile>",
+            ));
+        }
+        let piece_at = header
+            .find("<Piece ")
+            .ok_or_else(|| head("a <Piece> element", "none"))?;
+        let piece = &header[piece_at..piece_at + header[piece_at..].find('>').unwrap_or(0)];
+        let mut arrays = Vec::new();
+        let mut rest = header;
+        let mut section = "";
+        while let Some(at) = rest.find('<') {
+            let end = rest[at..].find('>').map_or(rest.len(), |e| at + e + 1);
+            let tag = &rest[at..end];
+            if let Some(open) = ["PointData", "Points", "Polys"].into_iter().find(|s| {
+                tag.strip_prefix('<')
+                    .and_then(|t| t.strip_prefix(s))
+                    .is_some_and(|t| t.starts_with([' ', '>']))
+                    && !tag.ends_with("/>")
+            }) {
+                section = open;
+            } else if tag.starts_with("</") {
+                section = "";
+            } else if tag.starts_with("<DataArray") {
+                arrays.push(ArrayInfo {
+                    section,
+                    name: attr(tag, "Name").unwrap_or_default(),
+                    ty: attr(tag, "type").unwrap_or_default(),
+                    components: attr(tag, "NumberOfComponents")
+                        .and_then(|c| c.parse().ok())
+                        .unwrap_or(1),
+                    offset: attr(tag, "offset")
+                        .and_then(|c| c.parse().ok())
+                        .ok_or_else(|| head("a DataArray with an offset", tag))?,
+                });
+            }
+            rest = &rest[end..];
+        }
+        Ok(PolyFile {
+            path,
+            piece,
+            data_at,
+            data: &bytes[data_at..],
+            arrays,
+        })
+    }
+
+    fn count(&self, key: &str) -> Result<usize, ReadError> {
+        attr(self.piece, key)
+            .and_then(|v| v.parse().ok())
+            .ok_or_else(|| {
+                Self::error(
+                    self.path,
+                    Location::Line(1),
+                    &format!("a <Piece> {key}"),
+                    self.piece.to_owned(),
+                )
+            })
+    }
+
+    fn array(
+        &self,
+        section: &str,
+        name: &str,
+        ty: &str,
+        components: usize,
+    ) -> Result<&'a [u8], ReadError> {
+        let info = self
+            .arrays
+            .iter()
+            .find(|a| a.section == section && a.name == name)
+            .ok_or_else(|| self.fail(&format!("a DataArray named {name:?}"), "none".to_owned()))?;
+        if info.ty != ty || info.components != components {
+            return Err(self.fail(
+                &format!("DataArray {name:?} of {ty} x {components}"),
+                format!("{} x {}", info.ty, info.components),
+            ));
+        }
+        let block = self.data.get(info.offset..info.offset + 8).ok_or_else(|| {
+            self.fail(
+                &format!("DataArray {name:?}"),
+                "the end of the file".to_owned(),
+            )
+        })?;
+        let len = u64::from_le_bytes(block.try_into().unwrap_or_default()) as usize;
+        self.data
+            .get(info.offset + 8..info.offset + 8 + len)
+            .ok_or_else(|| {
+                self.fail(
+                    &format!("all of DataArray {name:?}"),
+                    "the end of the file".to_owned(),
+                )
+            })
+    }
+}
+
+fn f64s(raw: &[u8]) -> Vec<f64> {
+    raw.chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().unwrap_or_default()))
+        .collect()
+}
+
+fn i64s(raw: &[u8]) -> Vec<i64> {
+    raw.chunks_exact(8)
+        .map(|c| i64::from_le_bytes(c.try_into().unwrap_or_default()))
+        .collect()
+}
+
 /// Reads a `.vtp` file as [`write_vtp`] writes it: one piece of triangles (`Polys` with
-/// offsets `3, 6, …`), `Float64` points, normals and scalar.
+/// offsets `3, 6, …`), `Float64` points, normals and scalar (the first point-data array), raw
+/// appended little-endian arrays with `UInt64` headers. For round trips; not a general poly
+/// data reader.
 ///
 /// # Errors
 ///
@@ -167,10 +355,15 @@ pub fn read_vtp(path: &Path) -> Result<VtkPolyData, ReadError> {
         path: path.to_owned(),
         source,
     })?;
-    let file = AppendedFile::parse(path, &bytes, "PolyData", &["PointData", "Points", "Polys"])?;
+    let file = PolyFile::parse(path, &bytes)?;
     let n = file.count("NumberOfPoints")?;
     let m = file.count("NumberOfPolys")?;
-    let value_name = file.first_point_array()?;
+    let value_name = file
+        .arrays
+        .iter()
+        .find(|a| a.section == "PointData" && a.name != "Normals")
+        .map(|a| a.name.clone())
+        .ok_or_else(|| file.fail("a scalar point-data array", "none".to_owned()))?;
     let values = f64s(file.array("PointData", &value_name, "Float64", 1)?);
     let vec3s = |raw: &[u8]| -> Vec<DVec3> {
         f64s(raw)
@@ -178,7 +371,11 @@ pub fn read_vtp(path: &Path) -> Result<VtkPolyData, ReadError> {
             .map(|c| DVec3::new(c[0], c[1], c[2]))
             .collect()
     };
-    let normals = if file.has("PointData", "Normals") {
+    let has_normals = file
+        .arrays
+        .iter()
+        .any(|a| a.section == "PointData" && a.name == "Normals");
+    let normals = if has_normals {
         vec3s(file.array("PointData", "Normals", "Float64", 3)?)
     } else {
         Vec::new()
@@ -186,14 +383,23 @@ pub fn read_vtp(path: &Path) -> Result<VtkPolyData, ReadError> {
     let points = vec3s(file.array("Points", "Points", "Float64", 3)?);
     let connectivity = i64s(file.array("Polys", "connectivity", "Int64", 1)?);
     let offsets = i64s(file.array("Polys", "offsets", "Int64", 1)?);
-    if values.len() != n || points.len() != n || (!normals.is_empty() && normals.len() != n) {
-        return Err(file.fail_data(format!("expected {n} points, values and normals")));
+    if values.len() != n || points.len() != n || (has_normals && normals.len() != n) {
+        return Err(file.fail(
+            &format!("{n} points, values and normals"),
+            format!("{} points", points.len()),
+        ));
     }
     if connectivity.len() != 3 * m || offsets.len() != m {
-        return Err(file.fail_data(format!("expected {m} triangles")));
+        return Err(file.fail(
+            &format!("{m} triangles"),
+            format!("{} offsets", offsets.len()),
+        ));
     }
     if let Some(k) = (0..m).find(|&k| offsets[k] != 3 * (k as i64 + 1)) {
-        return Err(file.fail_data(format!("polygon {k} is not a triangle")));
+        return Err(file.fail(
+            "triangles only",
+            format!("polygon {k} ending at {}", offsets[k]),
+        ));
     }
     let mut triangles = Vec::with_capacity(m);
     for (k, c) in connectivity.chunks_exact(3).enumerate() {
@@ -203,7 +409,10 @@ pub fn read_vtp(path: &Path) -> Result<VtkPolyData, ReadError> {
                 .ok()
                 .filter(|&v| (v as usize) < n)
                 .ok_or_else(|| {
-                    file.fail_data(format!("triangle {k} has vertex id {v} out of range"))
+                    file.fail(
+                        &format!("point ids below {n}"),
+                        format!("{v} in triangle {k}"),
+                    )
                 })?;
         }
         triangles.push(t);
