@@ -189,7 +189,10 @@ mod tests {
         for k in 1..3 {
             assert!((g.dot(p[k] - p[0]) - (f[k] - f[0])).abs() < 1e-13);
         }
-        assert_eq!(triangle_gradient([DVec3::ZERO, DVec3::X, DVec3::X * 2.0], [0.0; 3]), None);
+        assert_eq!(
+            triangle_gradient([DVec3::ZERO, DVec3::X, DVec3::X * 2.0], [0.0; 3]),
+            None
+        );
     }
 
     #[test]
