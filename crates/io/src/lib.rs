@@ -12,6 +12,7 @@
 //!   (XML `.vtu` with raw binary data, legacy ASCII `.vtk`); the general legacy VTK and VTU
 //!   readers.
 //! * [`nrrd`]: NRRD volumes, attached or detached, raw, gzip or ASCII.
+//! * [`surface`]: triangle surfaces (isosurfaces) as binary PLY, VTK XML poly data and OBJ.
 //! * [`atomic`]: [`atomic_write`], which writes a file through a temporary file in the same
 //!   directory and a rename, so a failed write never leaves a partial file. Every writer here
 //!   uses it; image writers elsewhere may too. [`atomic_write_all`] writes several files all or
@@ -29,6 +30,7 @@ mod error;
 pub mod grid_csv;
 pub mod load;
 pub mod nrrd;
+pub mod surface;
 pub mod vtk;
 
 pub use atomic::{atomic_write, atomic_write_all, check_writable};

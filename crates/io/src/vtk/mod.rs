@@ -11,6 +11,8 @@
 //!   `UNSTRUCTURED_GRID`, `CELLS`, `CELL_TYPES`, `POINT_DATA` / `SCALARS`). Numbers are
 //!   printed with Rust's shortest round-trip formatting (`{:?}`), so they too read back
 //!   bit-exactly.
+//! * [`write_vtp`]: a triangle surface as VTK XML `PolyData` (`.vtp`) in the same layout, with
+//!   `Normals` and one scalar as point data ([`crate::surface`] has the other surface formats).
 //! * [`write_mesh`] picks the format from the extension ([`MeshFormat::from_path`]).
 //!
 //! Every cell is `VTK_TETRA` (type 10) with the mesh's vertex order. [`TetMesh`] keeps its
@@ -34,10 +36,13 @@
 //!
 //! [`read_vtu`] and [`read_legacy_vtk`] are the general readers narrowed to tetrahedral
 //! meshes, returning a [`VtkTetGrid`] (what [`write_mesh`] writes reads back identically).
+//! [`read_vtp`] reads back what [`write_vtp`] writes (for round trips; not a general
+//! poly data reader).
 
 mod cursor;
 mod legacy;
 pub mod legacy_reader;
+mod polydata;
 #[cfg(test)]
 mod tests;
 pub mod vtu_reader;
@@ -49,6 +54,7 @@ use tetcloud_geom::{DVec3, TetMesh};
 
 pub use crate::error::ReadError;
 pub use legacy::write_legacy_vtk;
+pub use polydata::{read_vtp, write_vtp, VtkPolyData};
 pub use xml::write_vtu;
 
 use crate::dataset::{CellType, Dataset};

@@ -9,7 +9,7 @@ use super::{io_error, validate, WriteError, VTK_TETRA};
 use crate::atomic_write;
 
 /// Escapes text for an XML attribute value.
-fn escape_attr(text: &str) -> String {
+pub(crate) fn escape_attr(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
