@@ -392,14 +392,16 @@ fn scene_errors_and_warnings_end_to_end() {
     let out = run_ok(tetcloud().args(["render", s(&input), "--scene", s(&scene), "-o", s(&png)]));
     let err = stderr(&out);
     let warnings: Vec<&str> = err.lines().filter(|l| l.starts_with("warning:")).collect();
-    assert_eq!(warnings.len(), 2, "{err}");
+    assert_eq!(warnings.len(), 1, "{err}");
     assert!(
         warnings[0].contains("contour[1].value = 7.0 is outside"),
         "{err}"
     );
+    // The surfaces, the clip plane and the samples are rendered and reported.
     assert!(
-        warnings[1].contains("not rendered yet")
-            && warnings[1].contains("2 [[contour]], 1 [[light]], 1 [[clip]], samples = 2"),
+        err.contains("with surface layers")
+            && err.contains("clipped away")
+            && err.contains("with 2x2 samples"),
         "{err}"
     );
     assert!(png.exists());
@@ -414,7 +416,7 @@ fn scene_errors_and_warnings_end_to_end() {
         "-o",
         s(&png),
     ]));
-    assert!(!stderr(&out).contains("samples ="), "{}", stderr(&out));
+    assert!(!stderr(&out).contains("2x2 samples"), "{}", stderr(&out));
     let err = run_fails(
         tetcloud().args(["render", s(&input), "--samples", "0", "-o", s(&png)]),
         2,

@@ -9,41 +9,13 @@ use anyhow::Context;
 use clap::{Args, ValueEnum};
 use tetcloud_delaunay::triangulate_with_progress;
 use tetcloud_io::surface::{write_surface, SurfaceFormat, SurfaceView};
-use tetcloud_isosurface::{Estimator, ExtractOptions, Isosurface, Ties, Topology};
+use tetcloud_isosurface::{ExtractOptions, Isosurface, Ties, Topology};
+
+pub use crate::input::GradientArg;
 
 use crate::input::{load_points, InputArgs};
 use crate::progress::Progress;
 
-/// Vertex gradient estimator for the normals (names as on the command line).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum GradientArg {
-    /// Mean of the incident tetrahedra's gradients (the paper's).
-    Average,
-    /// Volume-weighted mean of the incident tetrahedra's gradients.
-    VolumeWeighted,
-    /// Least-squares fit over the vertex's edges (robust on slivers).
-    LeastSquares,
-}
-
-impl From<GradientArg> for Estimator {
-    fn from(g: GradientArg) -> Self {
-        match g {
-            GradientArg::Average => Estimator::Average,
-            GradientArg::VolumeWeighted => Estimator::VolumeWeighted,
-            GradientArg::LeastSquares => Estimator::LeastSquares,
-        }
-    }
-}
-
-impl Default for GradientArg {
-    fn default() -> Self {
-        match Estimator::default() {
-            Estimator::Average => GradientArg::Average,
-            Estimator::VolumeWeighted => GradientArg::VolumeWeighted,
-            Estimator::LeastSquares => GradientArg::LeastSquares,
-        }
-    }
-}
 
 /// What to do with vertices whose value equals an isovalue exactly.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]

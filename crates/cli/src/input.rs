@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use clap::Args;
+use clap::{Args, ValueEnum};
+use tetcloud_gradient::Estimator;
 use tetcloud_io::{load_csv, CsvOptions, PointCloud};
 
 /// Where the samples come from.
@@ -88,5 +89,37 @@ pub fn check_output_extension(path: &Path, allowed: &[&str]) -> anyhow::Result<(
                 .collect::<Vec<_>>()
                 .join(" or ")
         ),
+    }
+}
+
+/// Vertex gradient estimator for contour normals (names as on the command line).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum GradientArg {
+    /// Mean of the incident tetrahedra's gradients (the paper's).
+    Average,
+    /// Volume-weighted mean of the incident tetrahedra's gradients.
+    VolumeWeighted,
+    /// Least-squares fit over the vertex's edges (robust on slivers; the best worst case of
+    /// the three on contour normals, see the gradient crate).
+    LeastSquares,
+}
+
+impl From<GradientArg> for Estimator {
+    fn from(g: GradientArg) -> Self {
+        match g {
+            GradientArg::Average => Estimator::Average,
+            GradientArg::VolumeWeighted => Estimator::VolumeWeighted,
+            GradientArg::LeastSquares => Estimator::LeastSquares,
+        }
+    }
+}
+
+impl Default for GradientArg {
+    fn default() -> Self {
+        match Estimator::default() {
+            Estimator::Average => GradientArg::Average,
+            Estimator::VolumeWeighted => GradientArg::VolumeWeighted,
+            Estimator::LeastSquares => GradientArg::LeastSquares,
+        }
     }
 }

@@ -8,9 +8,11 @@
 //! Before any slow step the command checks what it can: output names and directories
 //! (writable), the scene file's data-independent values, and the image's memory against what
 //! the machine has ([`crate::memory`]). After rendering it encodes every output and then
-//! writes them all or none (`tetcloud_io::atomic_write_all`). Scene features the renderer
-//! does not draw yet (contours, lights, clip planes, more than one sample per pixel) are
-//! parsed and checked, and named in one warning.
+//! writes them all or none (`tetcloud_io::atomic_write_all`).
+//!
+//! Contour surfaces are shaded with the vertex gradients of `--gradient` (computed only when
+//! the scene has contours; `gradients:` in `--timings`). Without `[[light]]` they are lit by a
+//! white head light shining along the view direction.
 
 use crate::{memory, scene};
 
@@ -22,9 +24,12 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use tetcloud_geom::DVec3;
 use tetcloud_order::{PowerSort, SortDirection, View};
-use tetcloud_render::{render_with_progress, Image, Projection, RenderOptions};
+use tetcloud_render::{
+    render_appearance, Appearance, ClipPlane, Contour, Image, Light, Projection, RenderOptions,
+    Surfaces, Transparency,
+};
 
-use crate::input::{check_output_extension, load_points, InputArgs};
+use crate::input::{check_output_extension, load_points, GradientArg, InputArgs};
 
 /// Arguments of `tetcloud render`.
 #[derive(Args, Debug)]
@@ -49,6 +54,9 @@ pub struct RenderArgs {
     /// `[camera] samples`.
     #[arg(long, value_name = "N", value_parser = parse_samples)]
     pub samples: Option<u32>,
+    /// Vertex gradient estimator for the contour surfaces' normals.
+    #[arg(long, value_enum, default_value_t = GradientArg::default())]
+    pub gradient: GradientArg,
     /// Print the time of each phase; the `render:` line is the frame itself.
     #[arg(long)]
     pub timings: bool,
@@ -129,24 +137,49 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     pool.install(|| run_in_pool(args, &scene_file, samples))
 }
 
-/// One warning naming what the scene asks for that this version does not render yet.
-fn not_rendered_yet(scene: &scene::Scene) -> Option<String> {
-    let count = |n: usize, what: &str| (n > 0).then(|| format!("{n} {what}"));
-    let parts: Vec<String> = [
-        count(scene.contours.len(), "[[contour]]"),
-        count(scene.lights.len(), "[[light]]"),
-        count(scene.clips.len(), "[[clip]]"),
-        (scene.samples > 1).then(|| format!("samples = {}", scene.samples)),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
-    (!parts.is_empty()).then(|| {
-        format!(
-            "warning: not rendered yet by this version (the image has the cloud only, one ray per pixel): {}",
-            parts.join(", ")
-        )
-    })
+/// The scene's contours, lights and clip planes as the renderer takes them; caps are coloured
+/// over the data's value range.
+fn surfaces(scene: &scene::Scene, values: &[f64]) -> anyhow::Result<Surfaces> {
+    let contours = scene
+        .contours
+        .iter()
+        .map(|c| Contour {
+            value: c.value,
+            color: c.color,
+            transparency: match c.surface {
+                scene::SurfaceKind::Opacity(a) => Transparency::Opacity(a),
+                scene::SurfaceKind::Glass(k) => Transparency::Glass(k),
+            },
+            ka: c.ka,
+            kd: c.kd,
+            ks: c.ks,
+            shininess: c.shininess,
+        })
+        .collect();
+    let lights = scene
+        .lights
+        .iter()
+        .map(|l| Light {
+            direction: l.direction,
+            color: l.color,
+        })
+        .collect();
+    let clips = scene
+        .clips
+        .iter()
+        .map(|c| ClipPlane {
+            point: c.point,
+            normal: c.normal,
+            cap: c.cap,
+        })
+        .collect();
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let range = if lo <= hi { [lo, hi] } else { [0.0, 1.0] };
+    Surfaces::new(contours, lights, clips, range).context("invalid contours, lights or clip planes")
 }
 
 fn run_in_pool(
@@ -188,9 +221,19 @@ fn run_in_pool(
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }
-    if let Some(w) = not_rendered_yet(&scene) {
-        eprintln!("{w}");
-    }
+    let surfaces = surfaces(&scene, &values)?;
+
+    // Vertex gradients give the contours their normals; only contours need them.
+    let t = Instant::now();
+    let gradients = if surfaces.contours().is_empty() {
+        None
+    } else {
+        Some(
+            tetcloud_gradient::vertex_gradients(&mesh, &values, args.gradient.into())
+                .context("cannot estimate the vertex gradients for the contour normals")?,
+        )
+    };
+    let gradients_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
     let sorter = PowerSort::new(&mesh).context("cannot prepare the visibility order")?;
@@ -208,8 +251,8 @@ fn run_in_pool(
         .order(&view, SortDirection::FrontToBack)
         .context("cannot order the cells for this view")?;
     let order_s = frame_start.elapsed().as_secs_f64();
-    let big =
-        mesh.num_tets() >= 200_000 || u64::from(cam.width()) * u64::from(cam.height()) >= 4_000_000;
+    let pixels = u64::from(cam.width()) * u64::from(cam.height()) * u64::from(scene.samples).pow(2);
+    let big = mesh.num_tets() >= 200_000 || pixels >= 4_000_000;
     let bar = if big {
         ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr())
     } else {
@@ -220,18 +263,23 @@ fn run_in_pool(
     }
     bar.set_message("rendering");
     let ts = RenderOptions::default().tile_size;
-    bar.set_length(u64::from(
-        cam.width().div_ceil(ts) * cam.height().div_ceil(ts),
-    ));
+    let (fine_w, fine_h) = (cam.width() * scene.samples, cam.height() * scene.samples);
+    bar.set_length(u64::from(fine_w.div_ceil(ts) * fine_h.div_ceil(ts)));
     let progress = TileBar(bar);
-    let out = render_with_progress(
+    let look = Appearance {
+        transfer: &scene.transfer,
+        surfaces: &surfaces,
+        gradients: gradients.as_deref(),
+    };
+    let out = render_appearance(
         &mesh,
         &values,
         &order.cells,
         cam,
-        &scene.transfer,
+        &look,
         &RenderOptions {
             fast: args.fast,
+            samples: scene.samples,
             ..RenderOptions::default()
         },
         Some(&progress),
@@ -245,8 +293,23 @@ fn run_in_pool(
     let write_s = t.elapsed().as_secs_f64();
 
     let st = out.stats;
+    let clipped = if surfaces.clips().is_empty() {
+        String::new()
+    } else {
+        format!(", {} clipped away", st.culled_clipped)
+    };
+    let layered = if surfaces.is_empty() {
+        String::new()
+    } else {
+        format!(", {} with surface layers", st.layered_cells)
+    };
+    let samples = if scene.samples > 1 {
+        format!(" with {0}x{0} samples", scene.samples)
+    } else {
+        String::new()
+    };
     eprintln!(
-        "{} tets ({} transparent, {} outside the view), {} fragments, {}x{}",
+        "{} tets ({} transparent, {} outside the view{clipped}{layered}), {} fragments, {}x{}{samples}",
         st.cells,
         st.culled_transparent,
         st.culled_outside,
@@ -267,6 +330,9 @@ fn run_in_pool(
         println!("load: {load_s:.6} s");
         println!("tetrahedralize: {tet_s:.6} s");
         println!("order setup: {order_setup_s:.6} s");
+        if gradients.is_some() {
+            println!("gradients: {gradients_s:.6} s");
+        }
         println!("write: {write_s:.6} s");
     }
     Ok(())

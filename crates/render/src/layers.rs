@@ -57,6 +57,10 @@ use crate::transfer::TransferFunction;
 /// A plane id meaning "no plane": the ray starts in the cell (eye inside, or `t = 0`).
 const NO_PLANE: u8 = u8::MAX;
 
+/// Relative difference under which a clip plane and a face of the cell lying in it count as
+/// one plane (they are computed from different numbers, so they differ by rounding).
+const TIE: f64 = 64.0 * f64::EPSILON;
+
 /// What every special cell of a frame shares.
 pub(crate) struct LayerContext<'a> {
     pub tf: &'a TransferFunction,
@@ -83,19 +87,24 @@ pub(crate) enum ClipFate {
     Cut(u8),
 }
 
-/// Classifies vertex positions `pts` against the frame's clip planes.
+/// Classifies vertex positions `pts` against the frame's clip planes. A cell with a face
+/// lying exactly in a capping plane (three or more vertices on it, none on the discarded
+/// side) counts as cut by it too, so that the cap is painted on that face (lattices cut
+/// through a plane of vertices).
 pub(crate) fn clip_fate(surfaces: &Surfaces, pts: impl Iterator<Item = DVec3> + Clone) -> ClipFate {
     let mut cut = 0u8;
     for (k, plane) in surfaces.clips().iter().enumerate() {
-        let (mut kept, mut dropped) = (false, false);
+        let (mut kept, mut dropped, mut on) = (false, false, 0usize);
         for p in pts.clone() {
             let d = plane.signed_distance(p);
             kept |= d > 0.0;
             dropped |= d < 0.0;
+            on += usize::from(d == 0.0);
         }
         match (kept, dropped) {
             (false, _) => return ClipFate::Discarded,
             (true, true) => cut |= 1 << k,
+            (true, false) if plane.cap && on >= 3 => cut |= 1 << k,
             (true, false) => {}
         }
     }
@@ -647,6 +656,9 @@ fn pixel_exact(
             let w = a.row(jf) + a.di * fi;
             if w < w_in {
                 (w_in, id_in) = (w, id);
+            } else if id >= CLIP_ID && w <= w_in * (1.0 + TIE) {
+                // A clip plane through a face of the cell: the ray enters by the cut.
+                id_in = id;
             }
         }
         let (mut w_out, mut id_out) = (0.0f64, NO_PLANE);
@@ -666,6 +678,8 @@ fn pixel_exact(
             let t = a.row(jf) + a.di * fi;
             if t > t_in {
                 (t_in, id_in) = (t, id);
+            } else if id >= CLIP_ID && t >= t_in - TIE * t_in.abs() && t_in > 0.0 {
+                id_in = id;
             }
         }
         let (mut t_out, mut id_out) = (f64::INFINITY, NO_PLANE);
