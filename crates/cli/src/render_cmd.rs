@@ -60,9 +60,11 @@ pub struct RenderArgs {
     /// Print the time of each phase; the `render:` line is the frame itself.
     #[arg(long)]
     pub timings: bool,
-    /// The paper's approximate mode: a tetrahedron inside one band is integrated exactly only
-    /// through its thickest point and interpolated across its projection (Shirley–Tuchman);
-    /// others are exact. On the paper's scene: RMSE 0.8/255, at most 10/255 (README).
+    /// The paper's approximate mode: a tetrahedron inside one band and at most 16 pixels on
+    /// screen is integrated exactly only through its thickest point and interpolated across
+    /// its projection (Shirley–Tuchman); other cells are exact. Measured against an
+    /// independent ray marcher on three small test scenes: at most 0.10, on average at most
+    /// 0.0035 in linear RGBA (README, "Fast mode").
     #[arg(long)]
     pub fast: bool,
 }

@@ -51,11 +51,19 @@ pub struct RenderOptions {
     /// The approximate mode ([`crate::fast`]): tetrahedra are integrated exactly only
     /// through their thickest point and interpolated across their projection.
     pub fast: bool,
+    /// In the fast mode, the largest cells (screen bounding box, pixels per side) that are
+    /// interpolated; larger ones are integrated exactly, which caps the error where cells are
+    /// big on screen (see [`crate::fast`]).
+    pub fast_max_cell_pixels: u32,
     /// Rays per pixel along each axis: `N` takes the `N×N` stratified sub-pixel centres and
     /// averages their linear premultiplied colour and transmittance (smooth edges). `1`: one
     /// ray through the pixel centre.
     pub samples: u32,
 }
+
+/// [`RenderOptions::fast_max_cell_pixels`]'s default (chosen by the error it leaves; see
+/// [`crate::fast`]).
+pub const FAST_MAX_CELL_PIXELS: u32 = 16;
 
 impl Default for RenderOptions {
     fn default() -> Self {
@@ -66,6 +74,7 @@ impl Default for RenderOptions {
             // 64² tile's buffers stay in L2) and no slower at 1024² with 1M tets.
             tile_size: 64,
             fast: false,
+            fast_max_cell_pixels: FAST_MAX_CELL_PIXELS,
             samples: 1,
         }
     }
@@ -743,7 +752,14 @@ fn render_tile<M: ConvexCells + ?Sized>(
         let homogeneous = tf
             .band_index(lo)
             .is_some_and(|b| hi < tf.bands()[b].range[1]);
-        if let (true, true, Some(tet)) = (options.fast, homogeneous, setup.small_tet()) {
+        let small_on_screen = r.x1 - r.x0 <= options.fast_max_cell_pixels
+            && r.y1 - r.y0 <= options.fast_max_cell_pixels;
+        if let (true, true, true, Some(tet)) = (
+            options.fast,
+            homogeneous,
+            small_on_screen,
+            setup.small_tet(),
+        ) {
             if let Some(t) = tent(setup, &tet, view) {
                 match kernel {
                     Some((band, kern)) if accumulate => {

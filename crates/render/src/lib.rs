@@ -6,7 +6,8 @@
 //!
 //! 1. [`camera`]: the DESIGN.md camera and its screen space (paper §4, perspective).
 //! 2. [`transfer`]: bands of `f` → colour, density, extinction (§2–§3).
-//! 3. [`slicing`]: cells split where `f` crosses band boundaries, per ray (§5).
+//! 3. [`slicing`]: cells split where `f` crosses band boundaries and contour values, per ray
+//!    (§5); [`surfaces`]: contours, lights, clip planes and the Blinn–Phong layer (§6).
 //! 4. [`raster`]: scan conversion of convex cells given as planar faces, in visibility order,
 //!    with a fill rule that makes shared faces seamless (§4).
 //! 5. [`integrate`]: the analytic density-emitter integral on each ray piece (eqs. 2–3).
@@ -15,7 +16,23 @@
 //!
 //! [`frame`] ties them together: [`render`] takes cells ([`ConvexCells`]: tetrahedra or
 //! boxes), vertex values, a front-to-back visibility order (however it was computed), a
-//! [`Camera`] and a [`TransferFunction`], and renders screen tiles in parallel.
+//! [`Camera`] and a [`TransferFunction`], and renders screen tiles in parallel;
+//! [`render_appearance`] adds contour surfaces, lights and clip planes ([`Appearance`]) and
+//! `N×N` samples per pixel.
+//!
+//! # Surfaces
+//!
+//! Cells that hold a contour value or that a clip plane cuts are drawn with *layers*
+//! (private module `layers`): the crossing point of each contour on each ray is exact (`f` is
+//! linear in a tetrahedron), decided from values that both cells sharing a face compute
+//! identically, so surfaces are watertight; normals interpolate the vertex gradients and
+//! are continuous across faces; glass transmittance is interpolated over the contour polygon
+//! from its corners (§6). Boxes holding a contour are split by the odd/even 5-tetrahedron
+//! rule. A tetrahedron seen from outside inside one grey band still takes the fused kernel:
+//! only the lanes that cross a contour (or come within a rigorous rounding bound of one)
+//! leave it, and for one opaque or translucent contour even those are shaded lane-parallel
+//! (private module `crossings`). Front-to-back and back-to-front give the same image; an
+//! opaque layer ends the pixel.
 //!
 //! # Modes
 //!
@@ -25,10 +42,9 @@
 //!   Tuchman ([`fast`] module docs): a tetrahedron whose values stay inside one band is
 //!   integrated exactly only through its thickest point, and the optical depth (grey bands,
 //!   constant colour) or `I` and `T` (otherwise) are interpolated across its projection.
-//!   Cells across a band break, cells with a vertex behind the eye, hexahedra and degenerate
-//!   projections are rendered exactly.
-//!
-//!
+//!   Cells across a band break, cells larger than 16 pixels on screen, cells holding a
+//!   surface, cells with a vertex behind the eye, hexahedra and degenerate projections are
+//!   rendered exactly.
 //! # Performance
 //!
 //! The common case — a tetrahedron seen from outside whose values meet one grey band — runs
@@ -48,12 +64,10 @@
 //! | paper scene: 17³ torus lattice, 24,568 tets (15,624 culled), 500², 3.23M fragments | before | now |
 //! |---|---|---|
 //! | instructions per frame, exact | 881M | 322M |
-//! | instructions per frame, `fast` | — | 295M |
 //! | instructions per frame, mixture option (direct fused kernel) | not measured | 627M |
 //! | mixture option: criterion mean before (general path) / min of 20 runs now | 52 ms | 41 ms |
 //! | min frame time of 20–30 runs, exact (`frame_timing paper`) | 43–59 ms | 16–22 ms |
 //! | `tetcloud render … --timings` `render:` line (order included, one cold frame), exact | 61–73 ms | 26–30 ms |
-//! | the same, `--fast` | — | 24–28 ms |
 //!
 //! | 1M-tet random Delaunay mesh (1,076,775 tets, 743k culled), 1024², 42M fragments | before | now |
 //! |---|---|---|
@@ -65,14 +79,18 @@
 //! 54%, the visibility order ~12%, per-cell setup (face planes, field, hull) 12%, page faults
 //! and the copy of tiles into the freshly allocated image 10%, the final `expm1` per pixel 6%.
 //!
-//! The fast mode's error against the exact mode (linear premultiplied RGBA, ×255): paper
-//! scene max 10.0, RMSE 0.83 (cells ~20 px wide); 1M-tet scene max 2.3, RMSE 0.18. It saves
-//! only 8% of the instructions on the paper scene: about half of its drawn cells cross the
-//! band's lower break and are rendered exactly, and the exact path is already one fused
-//! pass. On the 1M-tet scene (cells ~3 pixels per row) both modes take the same time. An
-//! earlier version gave every cell a tent, breaks included: 28% fewer instructions, but RMSE
-//! 1.3, jagged cell silhouettes along the band boundary and holes where the thick ray saw no
-//! density.
+//! The fast mode's error is measured by the test `fast_mode_error_against_the_marcher`
+//! (`tests/render/fast.rs`) against the independent ray marcher, on three 40×32 scenes whose
+//! cells are large on screen: one grey band, max 0.074 / 0.101 / 0.034 and mean 0.0024 /
+//! 0.0032 / 0.0035 in linear RGBA (perspective, orthographic, eye inside); three bands, max
+//! 0.018 / 0.048 / 0.014, mean ≤ 0.00024. Tents are used only for cells up to
+//! [`RenderOptions::fast_max_cell_pixels`] (16) pixels on screen: without that cap the eye
+//! inside the mesh gave max 0.136, mean 0.0126. `FAST=1 cargo run --release -p
+//! tetcloud-render --example frame_timing -- big` prints the error against the exact mode on
+//! the 1M-tet scene (cells ~3 px, so all interpolated where homogeneous): max 0.71/255, RMSE
+//! 0.026/255. On the paper scene (cells ~20 px) the cap leaves no tent: `--fast` is the exact
+//! mode there. The exact path being one fused pass already, the fast mode saves little; it is
+//! kept as the paper's option, with its error bounded.
 //!
 //! Still open: the pixel pass is `f64` with two divisions per lane (`f32` lanes would break the
 //! seam tests' 1e-9: τ differences telescope only in `f64`); per-cell setups are recomputed in

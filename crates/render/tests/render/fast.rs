@@ -25,7 +25,19 @@ fn cam(eye: DVec3, fov: Option<f64>, size: u32) -> RefCamera {
     }
 }
 
+/// The fast and the exact image, tents for cells of any size (the tests of the tent itself).
 fn both(mesh: &TetMesh, values: &[f64], c: &RefCamera, tf: &TransferFunction) -> (Image, Image) {
+    both_capped(mesh, values, c, tf, u32::MAX)
+}
+
+/// The fast image with tents only for cells up to `cap` pixels on screen, and the exact one.
+fn both_capped(
+    mesh: &TetMesh,
+    values: &[f64],
+    c: &RefCamera,
+    tf: &TransferFunction,
+    cap: u32,
+) -> (Image, Image) {
     let vp = match c.fov_y {
         Some(_) => Viewpoint::Eye(c.eye),
         None => Viewpoint::Direction(c.target - c.eye),
@@ -34,6 +46,7 @@ fn both(mesh: &TetMesh, values: &[f64], c: &RefCamera, tf: &TransferFunction) ->
     let go = |fast| {
         let options = RenderOptions {
             fast,
+            fast_max_cell_pixels: cap,
             ..RenderOptions::default()
         };
         render(mesh, values, &order, &c.camera(), tf, &options)
@@ -194,4 +207,127 @@ fn eye_inside_falls_back_to_exact_cells() {
     );
     assert!(max > 1e-6, "the approximation should differ somewhere");
     assert!(max * 255.0 < 38.0 && rmse * 255.0 < 11.7, "{max} {rmse}");
+}
+
+/// The fast mode against the independent marcher on three small scenes (40×32 pixels, a few
+/// hundred tetrahedra, so cells are large on screen): perspective from outside, orthographic,
+/// and the eye inside the hull; one grey band (the optical depth is interpolated) and the
+/// three-band test transfer function (`I` and `T` are, where cells stay in one band). With
+/// the default cap (tents only for cells up to 16 pixels on screen) these are the error
+/// bounds README and `--fast` quote, measured (linear RGBA, max and mean over pixels and
+/// channels) — one band: max 0.074 / 0.101 / 0.034, mean 0.0024 / 0.0032 / 0.0035; three
+/// bands: max 0.018 / 0.048 / 0.014, mean 0.00013 / 0.00024 / 0.00009. Without the cap the eye
+/// inside gave max 0.136, mean 0.0126. The bounds are the measurements rounded up in their
+/// second digit.
+#[test]
+fn fast_mode_error_against_the_marcher() {
+    use crate::contours::delaunay_cube;
+    use crate::support::{march, TetLocator};
+    let mesh = delaunay_cube(300, 13);
+    let values: Vec<f64> = mesh.points.iter().map(|&p| torus(p * 0.8)).collect();
+    let one = TransferFunction::new(
+        vec![Band::new([0.05, 1.01], [1.0, 0.6, 0.25], [0.1, 1.0])],
+        2.5,
+        ColorMode::Constant,
+    )
+    .unwrap();
+    let three = test_tf(ColorMode::Constant);
+    // (transfer function, scene, eye, fov, target, max bound, mean bound)
+    let cases = [
+        (
+            &one,
+            "perspective",
+            DVec3::new(2.4, -2.8, 1.9),
+            Some(38.0),
+            DVec3::ZERO,
+            0.075,
+            0.0025,
+        ),
+        (
+            &one,
+            "orthographic",
+            DVec3::new(-2.0, -2.5, 2.2),
+            None,
+            DVec3::ZERO,
+            0.11,
+            0.0033,
+        ),
+        (
+            &one,
+            "eye inside",
+            DVec3::new(0.1, -0.6, 0.2),
+            Some(80.0),
+            DVec3::new(0.3, 1.0, 0.1),
+            0.034,
+            0.0035,
+        ),
+        (
+            &three,
+            "perspective",
+            DVec3::new(2.4, -2.8, 1.9),
+            Some(38.0),
+            DVec3::ZERO,
+            0.019,
+            0.00014,
+        ),
+        (
+            &three,
+            "orthographic",
+            DVec3::new(-2.0, -2.5, 2.2),
+            None,
+            DVec3::ZERO,
+            0.048,
+            0.00025,
+        ),
+        (
+            &three,
+            "eye inside",
+            DVec3::new(0.1, -0.6, 0.2),
+            Some(80.0),
+            DVec3::new(0.3, 1.0, 0.1),
+            0.014,
+            0.0001,
+        ),
+    ];
+    for (tf, name, eye, fov, target, max_bound, mean_bound) in cases {
+        let c = RefCamera {
+            eye,
+            target,
+            up: DVec3::Z,
+            fov_y: fov,
+            ortho_height: 2.6,
+            width: 40,
+            height: 32,
+        };
+        let cap = RenderOptions::default().fast_max_cell_pixels;
+        let (img, _) = both_capped(&mesh, &values, &c, tf, cap);
+        let mut loc = TetLocator::new(&mesh, &values);
+        let (mut max, mut sum, mut n) = (0.0f64, 0.0, 0.0);
+        for j in 0..c.height {
+            for i in 0..c.width {
+                let (o, d) = c.ray(i, j);
+                let (col, t) = march(&mut loc, tf, o, d, 2e-4);
+                let got = img.color(i, j);
+                let mut e = [0.0; 4];
+                for k in 0..3 {
+                    e[k] = (got[k] - col[k]).abs();
+                }
+                e[3] = (img.alpha(i, j) - (1.0 - (t[0] + t[1] + t[2]) / 3.0)).abs();
+                for x in e {
+                    max = max.max(x);
+                    sum += x;
+                    n += 1.0;
+                }
+            }
+        }
+        let mean = sum / n;
+        eprintln!(
+            "fast vs marcher, {} bands, {name}: max {max:.4}, mean {mean:.5}",
+            tf.bands().len()
+        );
+        assert!(
+            max < max_bound && mean < mean_bound,
+            "{name}: max {max}, mean {mean}"
+        );
+    }
 }

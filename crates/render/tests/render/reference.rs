@@ -105,8 +105,13 @@ fn random_mesh_perspective_and_orthographic() {
 }
 
 /// The mixture option is the paper's approximation (the average colour of a piece instead of
-/// the colour varying along it); against the exact marcher it is off by a few percent where
-/// the colour changes fast within one cell.
+/// the colour varying along it); against the marcher, which integrates the varying colour,
+/// it is off where the colour changes fast within one cell. Measured on this coarse mesh
+/// (4³ cubes, cells wide against the field's variation): 0.028 on the test transfer function
+/// (narrow bands, colour changing across each, a per-channel σ); 0.017 (4/255) on wide bands
+/// shaped like the command line's former default (four mixture bands over the upper half of
+/// the values). The exact mode's error against the same marcher is below 2e-3. The bounds
+/// follow the measurements.
 #[test]
 fn mixture_mode_is_a_close_approximation() {
     let mesh = kuhn_mesh(4, -1.0, 1.0, 0.2, 11);
@@ -114,9 +119,49 @@ fn mixture_mode_is_a_close_approximation() {
         &mesh,
         cam(DVec3::new(2.5, 2.0, 2.2), Some(40.0)),
         ColorMode::Mixture,
-        0.05,
+        0.03,
     );
-    eprintln!("mixture mode vs exact marcher: max abs error {worst:.4}");
+    eprintln!("mixture mode vs exact marcher, test bands: max abs error {worst:.4}");
+    // Wide bands, as the CLI's default builds them: a palette over [median, max].
+    let values: Vec<f64> = mesh.points.iter().map(|&p| field(p)).collect();
+    let mut sorted = values.clone();
+    sorted.sort_by(f64::total_cmp);
+    let (lo, hi) = (sorted[sorted.len() / 2], sorted[sorted.len() - 1] + 1e-9);
+    let palette = [
+        [0.25, 0.02, 0.10],
+        [0.75, 0.12, 0.10],
+        [1.0, 0.45, 0.08],
+        [1.0, 0.78, 0.30],
+        [1.0, 0.97, 0.80],
+    ];
+    let bands = (0..4)
+        .map(|k| {
+            let (a, b) = (
+                lo + (hi - lo) * k as f64 / 4.0,
+                lo + (hi - lo) * (k + 1) as f64 / 4.0,
+            );
+            let mut band = Band::new([a, b], palette[k], [k as f64 / 4.0, (k + 1) as f64 / 4.0]);
+            band.color_hi = Some(palette[k + 1]);
+            band
+        })
+        .collect();
+    let tf = TransferFunction::new(bands, 3.0, ColorMode::Mixture).unwrap();
+    let c = cam(DVec3::new(2.5, 2.0, 2.2), Some(40.0));
+    let order = tet_order(&mesh, Viewpoint::Eye(c.eye));
+    let img = render(
+        &mesh,
+        &values,
+        &order,
+        &c.camera(),
+        &tf,
+        &RenderOptions::default(),
+    )
+    .unwrap()
+    .image;
+    let mut loc = TetLocator::new(&mesh, &values);
+    let worst = compare(&img, &c, &mut loc, &tf);
+    eprintln!("mixture mode vs exact marcher, wide bands: max abs error {worst:.4}");
+    assert!(worst < 0.018, "wide mixture bands: {worst:e}");
 }
 
 #[test]
