@@ -732,3 +732,98 @@ fn lane_crossings_match_the_marcher() {
         }
     }
 }
+
+/// The surface is smooth across cell faces: with exact vertex gradients on the sphere field,
+/// the shaded opaque sphere matches Blinn–Phong of the true sphere normal at the pixel's ray
+/// to within the piecewise-linear surface's position error, while flat shading by each
+/// tetrahedron's own gradient (facets) is far off — so the comparison can fail. And the
+/// surface hides everything behind it: a bright band inside the sphere changes no pixel.
+#[test]
+fn shading_is_smooth_and_opaque_surfaces_hide_what_is_behind() {
+    let mesh = delaunay_cube(6000, 37);
+    let values: Vec<f64> = mesh.points.iter().map(|p| p.length()).collect();
+    let gradients: Vec<DVec3> = mesh
+        .points
+        .iter()
+        .map(|p| p.normalize_or(DVec3::Z))
+        .collect();
+    let mut c = Contour::new(0.6, [0.8, 0.6, 0.4], Transparency::Opacity(1.0));
+    (c.ka, c.kd, c.ks, c.shininess) = (0.1, 0.8, 0.0, 1.0);
+    let light = tetcloud_render::Light {
+        direction: DVec3::new(-0.6, 0.8, -1.0),
+        color: [1.0; 3],
+    };
+    let surfaces = Surfaces::new(vec![c], vec![light], vec![], [0.0, 2.0]).unwrap();
+    let cam = RefCamera {
+        eye: DVec3::new(0.4, -4.0, 1.0),
+        target: DVec3::ZERO,
+        up: DVec3::Z,
+        fov_y: Some(24.0),
+        ortho_height: 2.0,
+        width: 64,
+        height: 64,
+    };
+    let tf = empty_tf();
+    let opts = RenderOptions::default();
+    let smooth = draw(
+        &mesh,
+        &values,
+        Some(&gradients),
+        &cam,
+        &tf,
+        &surfaces,
+        &opts,
+    );
+    let flat = draw(&mesh, &values, None, &cam, &tf, &surfaces, &opts);
+    let l = -light.direction.normalize();
+    let (mut worst_smooth, mut worst_flat, mut n) = (0.0f64, 0.0f64, 0);
+    for j in 0..cam.height {
+        for i in 0..cam.width {
+            let (o, d) = cam.ray(i, j);
+            // The true sphere |p| = 0.6, well inside its silhouette.
+            let b = o.dot(d);
+            let disc = b * b - (o.length_squared() - 0.36);
+            if disc < 0.05 {
+                continue;
+            }
+            let x = o + (-b - disc.sqrt()) * d;
+            let want = 0.1 * 0.8 + 0.8 * x.normalize().dot(l).max(0.0) * 0.8;
+            worst_smooth = worst_smooth.max((smooth.color(i, j)[0] - want).abs());
+            worst_flat = worst_flat.max((flat.color(i, j)[0] - want).abs());
+            n += 1;
+        }
+    }
+    eprintln!(
+        "shading vs the true sphere: smooth {worst_smooth:.4}, flat {worst_flat:.4} ({n} px)"
+    );
+    // Measured: 0.028 smooth (the piecewise-linear surface sits off the true sphere by up to
+    // its interpolation error), 0.118 flat.
+    assert!(n > 1000);
+    assert!(worst_smooth < 0.03, "smooth shading off by {worst_smooth}");
+    assert!(
+        worst_flat > 2.0 * worst_smooth,
+        "flat {worst_flat} vs smooth {worst_smooth}"
+    );
+
+    // A bright, dense band inside the sphere: invisible behind the opaque surface.
+    let inside = TransferFunction::new(
+        vec![tetcloud_render::Band::new(
+            [0.0, 0.6],
+            [5.0, 5.0, 5.0],
+            [3.0, 3.0],
+        )],
+        2.0,
+        tetcloud_render::ColorMode::Constant,
+    )
+    .unwrap();
+    let hidden = draw(
+        &mesh,
+        &values,
+        Some(&gradients),
+        &cam,
+        &inside,
+        &surfaces,
+        &opts,
+    );
+    assert_eq!(max_diff(&hidden, &smooth), 0.0);
+}
