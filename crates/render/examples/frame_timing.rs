@@ -48,11 +48,17 @@ fn main() {
     let order = sorted.cells;
     let cam = scenes::camera(eye, size);
     // MIXTURE=1: the mixture option (the general path, no depth runs).
-    let tf = scenes::transfer(if std::env::var("MIXTURE").is_ok() {
+    let mode = if std::env::var("MIXTURE").is_ok() {
         ColorMode::Mixture
     } else {
         ColorMode::Constant
-    });
+    };
+    // BANDS=n: n bands over [median, max] like the command line's default (a red-to-yellow
+    // palette; colour ramps across each band with MIXTURE=1).
+    let tf = match std::env::var("BANDS").ok().and_then(|s| s.parse::<usize>().ok()) {
+        Some(n) => scenes::palette_transfer(&values, n, mode),
+        None => scenes::transfer(mode),
+    };
     let mut opts = RenderOptions::default();
     if let Some(ts) = std::env::var("TILE").ok().and_then(|s| s.parse().ok()) {
         opts.tile_size = ts;

@@ -13,7 +13,8 @@
 //! pending run per pixel (band, summed depth) and composites it with one `expm1` when the
 //! band changes, a general piece arrives, or the tile ends. Early termination is tested on the
 //! run's depth against `ln(max_c T_acc,c / threshold)`, the same condition as
-//! `T_acc < threshold` in every channel. In the paper scene this leaves about one `expm1` per
+//! `T_acc < threshold` in every channel; when one grey run follows another the limit drops by
+//! the first run's depth (it scaled every channel by `e^{−D}`), so no logarithm is taken. In the paper scene this leaves about one `expm1` per
 //! pixel instead of one per fragment, and is more accurate, not less (the seam test's
 //! telescoping lengths now sum before the exponential).
 
@@ -66,7 +67,7 @@ pub(crate) struct RunsMut<'a> {
 /// Everything of a [`TileBuffer`] a layer kernel writes: runs (band, depth, limit),
 /// colours and transmittances.
 pub(crate) struct PixelsMut<'a> {
-    pub band: &'a [u32],
+    pub band: &'a mut [u32],
     pub depth: &'a mut [f64],
     pub limit: &'a mut [f64],
     pub color: &'a mut [[f64; 3]],
@@ -134,7 +135,7 @@ impl TileBuffer {
     #[inline]
     pub fn pixels_mut(&mut self) -> PixelsMut<'_> {
         PixelsMut {
-            band: &self.run_band,
+            band: &mut self.run_band,
             depth: &mut self.run_depth,
             limit: &mut self.run_limit,
             color: &mut self.color,
@@ -165,14 +166,20 @@ impl TileBuffer {
         threshold: f64,
     ) {
         if self.run_band[p] != band {
+            let previous = self.run_band[p];
+            let grey_run = previous != NONE && kernels[previous as usize].is_some();
+            let flushed = self.run_depth[p];
             self.flush(p, kernels);
             self.run_band[p] = band;
             self.run_depth[p] = 0.0;
-            let t = self.trans[p];
-            self.run_limit[p] = if threshold > 0.0 {
-                (t[0].max(t[1]).max(t[2]) / threshold).ln()
-            } else {
+            self.run_limit[p] = if threshold <= 0.0 {
                 f64::INFINITY
+            } else if grey_run {
+                // The flushed run scaled every channel by e^{−D}: ln(max T/θ) drops by D.
+                self.run_limit[p] - flushed
+            } else {
+                let t = self.trans[p];
+                (t[0].max(t[1]).max(t[2]) / threshold).ln()
             };
         }
         self.run_depth[p] += depth;

@@ -37,6 +37,7 @@ use crate::runs::{
 use crate::slicing::for_each_piece;
 use crate::surfaces::{Shader, Surfaces, Transparency};
 use crate::transfer::{ColorMode, TransferFunction};
+use crate::twoband::{scan_tet_two_bands_direct, scan_tet_two_bands_runs, TwoBands};
 
 /// Options of a frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -860,6 +861,61 @@ fn render_tile<M: ConvexCells + ?Sized>(
             });
             return;
         }
+        // Two contiguous grey bands: the two-band kernels; the pixels they leave go the
+        // general way, exactly as below.
+        let two = two_bands(tf, kernels, lo, hi);
+        if let (true, Some((k, lower, upper)), Some(tet)) =
+            (fused || direct, two, setup.small_tet())
+        {
+            let two = TwoBands {
+                lower,
+                upper,
+                index: k as u32,
+            };
+            frags.count = 0;
+            if fused {
+                let pixels = buf.pixels_mut();
+                let counts = if view.perspective {
+                    scan_tet_two_bands_runs::<true>(
+                        setup, &tet, rect, scan, &two, thr, pixels, frags,
+                    )
+                } else {
+                    scan_tet_two_bands_runs::<false>(
+                        setup, &tet, rect, scan, &two, thr, pixels, frags,
+                    )
+                };
+                total += counts.fragments;
+                buf.live -= counts.terminated;
+                total += for_live(buf, frags, thr, |buf, q, p| {
+                    let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);
+                    let b = k as u32;
+                    accumulate_fragment(buf, tf, kernels, p, b, lower, len, f_in, f_out, thr);
+                });
+            } else {
+                let cm = tf.mode();
+                total += if view.perspective {
+                    scan_tet_two_bands_direct::<true>(
+                        setup, &tet, rect, scan, &two, cm, buf, thr, frags,
+                    )
+                } else {
+                    scan_tet_two_bands_direct::<false>(
+                        setup, &tet, rect, scan, &two, cm, buf, thr, frags,
+                    )
+                };
+                total += for_live(buf, frags, thr, |buf, q, p| {
+                    let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);
+                    let seg = if lower.contains(f_in, f_out) {
+                        let em1 = expm1_nonpositive(-lower.depth(len, f_in, f_out));
+                        lower.segment(em1, tf.mode(), f_in, f_out)
+                    } else {
+                        integrate_segment_with(tf, kernels, len, f_in, f_out)
+                    };
+                    buf.add(p, &seg, mode);
+                    buf.end_fragment(p, thr);
+                });
+            }
+            return;
+        }
         scan_cell(
             setup,
             view,
@@ -949,6 +1005,23 @@ fn render_tile<M: ConvexCells + ?Sized>(
 #[cfg(test)]
 pub(crate) static FUSED_OFF: std::sync::atomic::AtomicBool =
     std::sync::atomic::AtomicBool::new(false);
+
+/// The two contiguous grey bands `k` and `k + 1` that a cell with values in `[lo, hi]`
+/// meets, when it meets exactly those (from inside the lower one's range to below the upper
+/// one's end) and both have batch kernels.
+fn two_bands<'k>(
+    tf: &TransferFunction,
+    kernels: &'k [Option<BandKernel>],
+    lo: f64,
+    hi: f64,
+) -> Option<(usize, &'k BandKernel, &'k BandKernel)> {
+    let k = tf.band_index(lo)?;
+    let (a, b) = (tf.bands().get(k)?, tf.bands().get(k + 1)?);
+    let contiguous = a.range[1] == b.range[0];
+    (contiguous && hi >= b.range[0] && hi < b.range[1])
+        .then(|| Some((k, kernels[k].as_ref()?, kernels[k + 1].as_ref()?)))
+        .flatten()
+}
 
 /// A cell filed into a tile: its id, screen bounds, and whether it has surface layers.
 #[derive(Clone, Copy, Debug)]

@@ -113,6 +113,7 @@ mod runs_tests;
 pub mod slicing;
 pub mod surfaces;
 pub mod transfer;
+mod twoband;
 
 pub use camera::{Camera, CameraError, Projection, Ray};
 pub use cells::{BoxLattice, CellField, ConvexCells};

@@ -51,6 +51,110 @@ fn transfer(layout: u8, mode: ColorMode) -> TransferFunction {
     TransferFunction::new(bands, 3.0, mode).unwrap()
 }
 
+/// Renders one case both ways and compares the bits (the property below, and the shrunk
+/// cases it found, as named tests).
+#[allow(clippy::too_many_arguments)]
+fn fused_equals_general(
+    seed: u64,
+    layout: u8,
+    mixture: bool,
+    ortho: bool,
+    inside: bool,
+    termination: f64,
+    on_breaks: bool,
+) -> Result<(), String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let points: Vec<DVec3> = (0..300)
+        .map(|_| {
+            DVec3::new(
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+            )
+        })
+        .collect();
+    let mesh = tetcloud_delaunay::triangulate(points).unwrap().mesh;
+    // Values on a 0.05 grid put vertices exactly on the breaks, where rounding along a
+    // ray can dip below a band's lower end inside a cell that does not.
+    let values: Vec<f64> = mesh
+        .points
+        .iter()
+        .map(|p| 1.2 * (-p.length_squared()).exp())
+        .map(|v| {
+            if on_breaks {
+                (v * 20.0).round() / 20.0
+            } else {
+                v
+            }
+        })
+        .collect();
+    let dir = DVec3::new(
+        rng.gen_range(-1.0..1.0),
+        rng.gen_range(-1.0..1.0),
+        rng.gen_range(-1.0..1.0),
+    )
+    .normalize_or(DVec3::X);
+    let eye = if inside && !ortho {
+        dir * 0.3
+    } else {
+        dir * 4.0
+    };
+    let projection = if ortho {
+        Projection::Orthographic { height: 2.5 }
+    } else {
+        Projection::Perspective {
+            fov_y_degrees: if inside { 90.0 } else { 40.0 },
+        }
+    };
+    let target = if inside && !ortho {
+        eye - dir
+    } else {
+        DVec3::ZERO
+    };
+    let cam = Camera::new(eye, target, DVec3::Z, projection, 70, 50).unwrap();
+    let view = if ortho {
+        View::orthographic(cam.forward())
+    } else {
+        View::perspective(eye)
+    }
+    .unwrap();
+    let order = PowerSort::new(&mesh)
+        .unwrap()
+        .order(&view, SortDirection::FrontToBack)
+        .unwrap()
+        .cells;
+    let mode = if mixture {
+        ColorMode::Mixture
+    } else {
+        ColorMode::Constant
+    };
+    let tf = transfer(layout, mode);
+    let options = RenderOptions {
+        termination,
+        tile_size: 16,
+        ..RenderOptions::default()
+    };
+    let _guard = LOCK
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    FUSED_OFF.store(false, std::sync::atomic::Ordering::Relaxed);
+    let fused = render(&mesh, &values, &order, &cam, &tf, &options).unwrap();
+    FUSED_OFF.store(true, std::sync::atomic::Ordering::Relaxed);
+    let general = render(&mesh, &values, &order, &cam, &tf, &options);
+    FUSED_OFF.store(false, std::sync::atomic::Ordering::Relaxed);
+    let general = general.unwrap();
+    if fused.stats.fragments == 0 {
+        return Err("no fragments".into());
+    }
+    if fused.stats.fragments != general.stats.fragments {
+        return Err(format!(
+            "fragments {} vs {}",
+            fused.stats.fragments, general.stats.fragments
+        ));
+    }
+    images_equal(&fused.image, &general.image)
+}
+
 proptest! {
     #![proptest_config(tetcloud_testkit::proptest_config(48, 0x5eed_f00d))]
 
@@ -68,45 +172,20 @@ proptest! {
         termination in prop_oneof![Just(0.0), Just(1e-4), Just(0.3)],
         on_breaks in any::<bool>(),
     ) {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let points: Vec<DVec3> = (0..300)
-            .map(|_| DVec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
-            .collect();
-        let mesh = tetcloud_delaunay::triangulate(points).unwrap().mesh;
-        // Values on a 0.05 grid put vertices exactly on the breaks, where rounding along a
-        // ray can dip below a band's lower end inside a cell that does not.
-        let values: Vec<f64> = mesh
-            .points
-            .iter()
-            .map(|p| 1.2 * (-p.length_squared()).exp())
-            .map(|v| if on_breaks { (v * 20.0).round() / 20.0 } else { v })
-            .collect();
-        let dir = DVec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0))
-            .normalize_or(DVec3::X);
-        let eye = if inside && !ortho { dir * 0.3 } else { dir * 4.0 };
-        let projection = if ortho {
-            Projection::Orthographic { height: 2.5 }
-        } else {
-            Projection::Perspective { fov_y_degrees: if inside { 90.0 } else { 40.0 } }
-        };
-        let target = if inside && !ortho { eye - dir } else { DVec3::ZERO };
-        let cam = Camera::new(eye, target, DVec3::Z, projection, 70, 50).unwrap();
-        let view = if ortho { View::orthographic(cam.forward()) } else { View::perspective(eye) }.unwrap();
-        let order = PowerSort::new(&mesh).unwrap().order(&view, SortDirection::FrontToBack).unwrap().cells;
-        let mode = if mixture { ColorMode::Mixture } else { ColorMode::Constant };
-        let tf = transfer(layout, mode);
-        let options = RenderOptions { termination, tile_size: 16, ..RenderOptions::default() };
-        let _guard = LOCK.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        FUSED_OFF.store(false, std::sync::atomic::Ordering::Relaxed);
-        let fused = render(&mesh, &values, &order, &cam, &tf, &options).unwrap();
-        FUSED_OFF.store(true, std::sync::atomic::Ordering::Relaxed);
-        let general = render(&mesh, &values, &order, &cam, &tf, &options);
-        FUSED_OFF.store(false, std::sync::atomic::Ordering::Relaxed);
-        let general = general.unwrap();
-        prop_assert!(fused.stats.fragments > 0);
-        prop_assert_eq!(fused.stats.fragments, general.stats.fragments);
-        if let Err(e) = images_equal(&fused.image, &general.image) {
-            return Err(TestCaseError::fail(e));
-        }
+        fused_equals_general(seed, layout, mixture, ortho, inside, termination, on_breaks)
+            .map_err(TestCaseError::fail)?;
+    }
+}
+
+/// Found by a 600-case soak (seeds 7 and 99): with the mixture option, a piece of the lower
+/// of two contiguous bands that reaches the break exactly is integrated by `integrate_band`
+/// on the general path (it is sliced, into one piece), not by the band kernel.
+#[test]
+fn two_bands_mixture_piece_touching_the_break() {
+    for (seed, ortho, inside) in [
+        (11_001_119_887_353_482_356, false, true),
+        (2_473_795_752_540_114_040, true, false),
+    ] {
+        fused_equals_general(seed, 1, true, ortho, inside, 0.0, true).unwrap();
     }
 }

@@ -74,3 +74,21 @@ pub fn transfer(mode: ColorMode) -> TransferFunction {
     )
     .unwrap()
 }
+
+/// `n` bands over `[median, max]` of `values`, density rising 0 → 1, colours from deep red
+/// to pale yellow (ramping across each band in mixture mode): the command line's default.
+pub fn palette_transfer(values: &[f64], n: usize, mode: ColorMode) -> TransferFunction {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let (lo, hi) = (sorted[sorted.len() / 2], sorted[sorted.len() - 1] * (1.0 + 1e-9));
+    let colour = |x: f64| [0.25 + 0.75 * x, 0.02 + 0.95 * x * x, 0.1 + 0.7 * x.powi(3)];
+    let bands = (0..n)
+        .map(|k| {
+            let (a, b) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+            let mut band = Band::new([lo + (hi - lo) * a, lo + (hi - lo) * b], colour(a), [a, b]);
+            band.color_hi = (mode == ColorMode::Mixture).then(|| colour(b));
+            band
+        })
+        .collect();
+    TransferFunction::new(bands, 2.0, mode).unwrap()
+}
