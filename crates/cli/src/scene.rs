@@ -42,8 +42,13 @@ pub const MAX_SAMPLES: u32 = 16;
 /// Image width when the scene gives none.
 pub const DEFAULT_WIDTH: u32 = 512;
 
-/// The colour mode of the default transfer function when `[cloud] mode` is not given.
-pub const DEFAULT_COLOR_MODE: ColorMode = ColorMode::Mixture;
+/// The colour mode of the default transfer function when `[cloud] mode` is not given:
+/// constant colours, whose integral is exact (the mixture option, the paper's approximation,
+/// is off by up to 0.017 in linear RGBA against an exact sampler on coarse data) and which
+/// take the depth runs (on a 1M-tet mesh with four bands: 148 instructions per fragment
+/// against 136 with one band; the mixture option takes 249). The picture is hardly
+/// different (README).
+pub const DEFAULT_COLOR_MODE: ColorMode = ColorMode::Constant;
 
 /// The file as written.
 #[derive(Debug, Default, Deserialize)]
