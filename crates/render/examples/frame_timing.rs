@@ -55,7 +55,10 @@ fn main() {
     };
     // BANDS=n: n bands over [median, max] like the command line's default (a red-to-yellow
     // palette; colour ramps across each band with MIXTURE=1).
-    let tf = match std::env::var("BANDS").ok().and_then(|s| s.parse::<usize>().ok()) {
+    let tf = match std::env::var("BANDS")
+        .ok()
+        .and_then(|s| s.parse::<usize>().ok())
+    {
         Some(n) => scenes::palette_transfer(&values, n, mode),
         None => scenes::transfer(mode),
     };

@@ -112,6 +112,7 @@ pub mod runs;
 mod runs_tests;
 pub mod slicing;
 pub mod surfaces;
+mod tile;
 pub mod transfer;
 mod twoband;
 

@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use tetcloud_geom::DVec3;
 use tetcloud_order::{PowerSort, SortDirection, View};
 
-use crate::frame::FUSED_OFF;
+use crate::tile::FUSED_OFF;
 use crate::{render, Band, Camera, ColorMode, Image, Projection, RenderOptions, TransferFunction};
 
 /// Serializes the tests that flip [`FUSED_OFF`] (other tests only see correct images either

@@ -80,7 +80,10 @@ pub fn transfer(mode: ColorMode) -> TransferFunction {
 pub fn palette_transfer(values: &[f64], n: usize, mode: ColorMode) -> TransferFunction {
     let mut sorted = values.to_vec();
     sorted.sort_by(f64::total_cmp);
-    let (lo, hi) = (sorted[sorted.len() / 2], sorted[sorted.len() - 1] * (1.0 + 1e-9));
+    let (lo, hi) = (
+        sorted[sorted.len() / 2],
+        sorted[sorted.len() - 1] * (1.0 + 1e-9),
+    );
     let colour = |x: f64| [0.25 + 0.75 * x, 0.02 + 0.95 * x * x, 0.1 + 0.7 * x.powi(3)];
     let bands = (0..n)
         .map(|k| {
