@@ -749,7 +749,6 @@ pub(crate) fn scan_cell(
 ) {
     let front = &setup.front[..setup.n_front];
     let back = &setup.back[..setup.n_back];
-    let edge = &setup.edge[..setup.n_edge];
     let tile = scan.rect;
     let tw = scan.tw;
     let mut count = 0usize;
@@ -803,127 +802,162 @@ pub(crate) fn scan_cell(
             };
             continue;
         }
-        let entry = &mut scan.entry[..n];
-        let exit = &mut scan.exit[..n];
-        let covered = &mut scan.covered[..n];
-        covered.fill(true);
-        for a in edge {
-            let (row, di) = (a.row(jf), a.di);
-            // Exactly on the plane: decide as for the pixel nudged by (+ε, +ε²).
-            let tie = a.di < 0.0 || (a.di == 0.0 && a.dj < 0.0);
-            for (c, &fi) in covered.iter_mut().zip(cols) {
-                let x = row + di * fi;
-                *c &= x < 0.0 || (x == 0.0 && tie);
-            }
-        }
-        // Entry and exit by planes; the starting values are the identities of min / max
-        // (perspective: `w_in = min w`, `w_out = max(0, max w)`; orthographic:
-        // `t_in = max(0, max t)`, `t_out = min t`).
-        let (entry_init, exit_init) = if view.perspective {
-            (f64::INFINITY, 0.0)
-        } else {
-            (0.0, f64::INFINITY)
-        };
-        entry.fill(entry_init);
-        exit.fill(exit_init);
-        for a in front {
-            let (row, di) = (a.row(jf), a.di);
-            if view.perspective {
-                for (e, &fi) in entry.iter_mut().zip(cols) {
-                    *e = e.min(row + di * fi);
-                }
-            } else {
-                for (e, &fi) in entry.iter_mut().zip(cols) {
-                    *e = e.max(row + di * fi);
-                }
-            }
-        }
-        for a in back {
-            let (row, di) = (a.row(jf), a.di);
-            if view.perspective {
-                for (e, &fi) in exit.iter_mut().zip(cols) {
-                    *e = e.max(row + di * fi);
-                }
-            } else {
-                for (e, &fi) in exit.iter_mut().zip(cols) {
-                    *e = e.min(row + di * fi);
-                }
-            }
-        }
-        if view.perspective {
-            for ((c, e), x) in covered
-                .iter_mut()
-                .zip(entry.iter_mut())
-                .zip(exit.iter_mut())
-            {
-                *c &= *e > *x && *x > 0.0;
-                // τ = 1/w; a cell containing the eye has no front face, w_in = ∞, τ_in = 0.
-                *e = 1.0 / *e;
-                *x = 1.0 / *x;
-            }
-        } else {
-            for ((c, e), x) in covered.iter_mut().zip(entry.iter()).zip(exit.iter_mut()) {
-                *c &= *e < *x && *x < f64::INFINITY;
-                // Uncovered pixels are dropped below; keep their arithmetic finite.
-                if !*c {
-                    *x = *e;
-                }
-            }
-        }
-        let v = view.dv * jf + view.v0;
-        for (q, &fi) in cols.iter().enumerate() {
-            let p = row_base + q;
-            let (t_in, t_out) = (entry[q], exit[q]);
-            let (len, f_in, f_out) = if view.perspective {
-                let len = scan.k[p] * (t_out - t_in);
-                let (f_in, f_out) = match &setup.field {
-                    FieldSetup::Linear { fe, g } => {
-                        let gg = g.row(jf) + g.di * fi;
-                        (fe.c + t_in * gg, fe.c + t_out * gg)
-                    }
-                    FieldSetup::General(fld) => {
-                        if !covered[q] {
-                            continue;
-                        }
-                        let u = view.du * fi + view.u0;
-                        let d = view.forward + u * view.right + v * view.up;
-                        (
-                            fld.eval(view.eye + t_in * d),
-                            fld.eval(view.eye + t_out * d),
-                        )
-                    }
-                };
-                (len, f_in, f_out)
-            } else {
-                let len = t_out - t_in;
-                let (f_in, f_out) = match &setup.field {
-                    FieldSetup::Linear { fe, g } => {
-                        let f0 = fe.row(jf) + fe.di * fi;
-                        (f0 + t_in * g.c, f0 + t_out * g.c)
-                    }
-                    FieldSetup::General(fld) => {
-                        if !covered[q] {
-                            continue;
-                        }
-                        let u = view.du * fi + view.u0;
-                        let o = view.eye + u * view.right + v * view.up;
-                        (
-                            fld.eval(o + t_in * view.forward),
-                            fld.eval(o + t_out * view.forward),
-                        )
-                    }
-                };
-                (len, f_in, f_out)
-            };
-            // Branch-free compaction: always write, advance only for kept fragments.
-            out.pixel[count] = p as u32;
-            out.length[count] = len;
-            out.f_in[count] = f_in;
-            out.f_out[count] = f_out;
-            count += usize::from(covered[q] && live(p));
-        }
+        count = row_general(
+            setup,
+            view,
+            jf,
+            cols,
+            &scan.k,
+            (&mut scan.entry, &mut scan.exit, &mut scan.covered),
+            row_base,
+            count,
+            &live,
+            out,
+        );
     }
     out.count = count;
+}
+
+/// One row of [`scan_cell`] for any cell: one pass per face plane, then the reciprocals and
+/// `f`, then a branch-free compaction; returns the new fragment count.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn row_general(
+    setup: &CellSetup,
+    view: &View,
+    jf: f64,
+    cols: &[f64],
+    k_table: &[f64],
+    (entry_row, exit_row, covered_row): (&mut [f64], &mut [f64], &mut [bool]),
+    row_base: usize,
+    mut count: usize,
+    live: &impl Fn(usize) -> bool,
+    out: &mut Fragments,
+) -> usize {
+    let front = &setup.front[..setup.n_front];
+    let back = &setup.back[..setup.n_back];
+    let edge = &setup.edge[..setup.n_edge];
+    let n = cols.len();
+    let entry = &mut entry_row[..n];
+    let exit = &mut exit_row[..n];
+    let covered = &mut covered_row[..n];
+    covered.fill(true);
+    for a in edge {
+        let (row, di) = (a.row(jf), a.di);
+        // Exactly on the plane: decide as for the pixel nudged by (+ε, +ε²).
+        let tie = a.di < 0.0 || (a.di == 0.0 && a.dj < 0.0);
+        for (c, &fi) in covered.iter_mut().zip(cols) {
+            let x = row + di * fi;
+            *c &= x < 0.0 || (x == 0.0 && tie);
+        }
+    }
+    // Entry and exit by planes; the starting values are the identities of min / max
+    // (perspective: `w_in = min w`, `w_out = max(0, max w)`; orthographic:
+    // `t_in = max(0, max t)`, `t_out = min t`).
+    let (entry_init, exit_init) = if view.perspective {
+        (f64::INFINITY, 0.0)
+    } else {
+        (0.0, f64::INFINITY)
+    };
+    entry.fill(entry_init);
+    exit.fill(exit_init);
+    for a in front {
+        let (row, di) = (a.row(jf), a.di);
+        if view.perspective {
+            for (e, &fi) in entry.iter_mut().zip(cols) {
+                *e = e.min(row + di * fi);
+            }
+        } else {
+            for (e, &fi) in entry.iter_mut().zip(cols) {
+                *e = e.max(row + di * fi);
+            }
+        }
+    }
+    for a in back {
+        let (row, di) = (a.row(jf), a.di);
+        if view.perspective {
+            for (e, &fi) in exit.iter_mut().zip(cols) {
+                *e = e.max(row + di * fi);
+            }
+        } else {
+            for (e, &fi) in exit.iter_mut().zip(cols) {
+                *e = e.min(row + di * fi);
+            }
+        }
+    }
+    if view.perspective {
+        for ((c, e), x) in covered
+            .iter_mut()
+            .zip(entry.iter_mut())
+            .zip(exit.iter_mut())
+        {
+            *c &= *e > *x && *x > 0.0;
+            // τ = 1/w; a cell containing the eye has no front face, w_in = ∞, τ_in = 0.
+            *e = 1.0 / *e;
+            *x = 1.0 / *x;
+        }
+    } else {
+        for ((c, e), x) in covered.iter_mut().zip(entry.iter()).zip(exit.iter_mut()) {
+            *c &= *e < *x && *x < f64::INFINITY;
+            // Uncovered pixels are dropped below; keep their arithmetic finite.
+            if !*c {
+                *x = *e;
+            }
+        }
+    }
+    let v = view.dv * jf + view.v0;
+    for (q, &fi) in cols.iter().enumerate() {
+        let p = row_base + q;
+        let (t_in, t_out) = (entry[q], exit[q]);
+        let (len, f_in, f_out) = if view.perspective {
+            let len = k_table[p] * (t_out - t_in);
+            let (f_in, f_out) = match &setup.field {
+                FieldSetup::Linear { fe, g } => {
+                    let gg = g.row(jf) + g.di * fi;
+                    (fe.c + t_in * gg, fe.c + t_out * gg)
+                }
+                FieldSetup::General(fld) => {
+                    if !covered[q] {
+                        continue;
+                    }
+                    let u = view.du * fi + view.u0;
+                    let d = view.forward + u * view.right + v * view.up;
+                    (
+                        fld.eval(view.eye + t_in * d),
+                        fld.eval(view.eye + t_out * d),
+                    )
+                }
+            };
+            (len, f_in, f_out)
+        } else {
+            let len = t_out - t_in;
+            let (f_in, f_out) = match &setup.field {
+                FieldSetup::Linear { fe, g } => {
+                    let f0 = fe.row(jf) + fe.di * fi;
+                    (f0 + t_in * g.c, f0 + t_out * g.c)
+                }
+                FieldSetup::General(fld) => {
+                    if !covered[q] {
+                        continue;
+                    }
+                    let u = view.du * fi + view.u0;
+                    let o = view.eye + u * view.right + v * view.up;
+                    (
+                        fld.eval(o + t_in * view.forward),
+                        fld.eval(o + t_out * view.forward),
+                    )
+                }
+            };
+            (len, f_in, f_out)
+        };
+        // Branch-free compaction: always write, advance only for kept fragments.
+        out.pixel[count] = p as u32;
+        out.length[count] = len;
+        out.f_in[count] = f_in;
+        out.f_out[count] = f_out;
+        count += usize::from(covered[q] && live(p));
+    }
+    count
 }
 
 /// One row of [`scan_cell`] for a cell with at most three entry and three exit planes, no
