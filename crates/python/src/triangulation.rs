@@ -297,8 +297,8 @@ pub fn triangulate_points(py: Python<'_>, points: Vec<DVec3>) -> PyResult<MeshDa
 ///
 /// >>> import numpy as np, tetcloud
 /// >>> tri = tetcloud.delaunay(np.random.default_rng(1).random((1000, 3)))
-/// >>> tri.simplices.shape[1]
-/// 4
+/// >>> tri.simplices.shape == (tri.nsimplex, 4)
+/// True
 #[pyfunction]
 #[pyo3(signature = (points))]
 pub fn delaunay(py: Python<'_>, points: &Bound<'_, PyAny>) -> PyResult<Triangulation> {

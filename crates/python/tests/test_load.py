@@ -74,7 +74,8 @@ def test_column_options(tmp_path):
     p.write_text("a;b;c;temp;x_m;y_m;z_m\n" + "".join(f"1;2;3;{i};{i % 3};{i // 3 % 3};{i // 9}\n" for i in range(27)))
     ds = tetcloud.load(p, value="temp", detect_lattice=False)
     assert ds.value_name == "temp" and ds.values.tolist() == list(range(27))
-    ds = tetcloud.load(p, x="a", y="b", z="c", value="temp", delimiter=";", detect_lattice=False)
+    with pytest.warns(tetcloud.TetcloudWarning, match="merged 26 duplicate rows"):
+        ds = tetcloud.load(p, x="a", y="b", z="c", value="temp", delimiter=";", detect_lattice=False)
     assert ds.merged_duplicates == 26
 
 
