@@ -71,10 +71,11 @@ pub fn query_points(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Vec<DVec3>,
     Ok((pts, lead))
 }
 
-/// `obj` as one value per point: a 1-D array of length `n`.
+/// `obj` as one value per point: a 1-D array of length `n`, every value finite.
 ///
 /// # Errors
-/// `ValueError` when `obj` is not a 1-D array of real numbers of length `n`.
+/// `ValueError` when `obj` is not a 1-D array of real numbers of length `n`, or naming the
+/// first row whose value is NaN or infinite.
 pub fn values(obj: &Bound<'_, PyAny>, n: usize, what: &str) -> PyResult<Vec<f64>> {
     let arr = float_array(obj, what)?;
     let a = arr.as_array();
@@ -90,7 +91,13 @@ pub fn values(obj: &Bound<'_, PyAny>, n: usize, what: &str) -> PyResult<Vec<f64>
             a.len()
         )));
     }
-    Ok(a.iter().copied().collect())
+    let v: Vec<f64> = a.iter().copied().collect();
+    if let Some((row, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(value(format!(
+            "{what}: the value of row {row} is not finite ({x})"
+        )));
+    }
+    Ok(v)
 }
 
 /// `obj` as a list of floats: a number or a 1-D sequence.

@@ -140,11 +140,14 @@ struct Job {
 
 impl Job {
     fn run(self) -> anyhow::Result<(Frame, Vec<String>)> {
-        let mut pool = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = self.threads {
-            pool = pool.num_threads(n);
-        }
-        let pool = pool.build().context("cannot start worker threads")?;
+        let Some(n) = self.threads else {
+            // rayon's global pool: one thread per core, as the CLI's default.
+            return self.frame();
+        };
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .context("cannot start worker threads")?;
         pool.install(|| self.frame())
     }
 

@@ -181,7 +181,7 @@ def test_bad_values_and_sizes(cloud):
         tetcloud.render(pts, f, width=0)
     bad = f.copy()
     bad[3] = np.nan
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"values: the value of row 3 is not finite \(NaN\)"):
         tetcloud.render(pts, bad, width=8, height=8)
 
 
