@@ -4,7 +4,7 @@
 //! A [`Contour`] is an isovalue of the field drawn as a shaded, possibly transparent surface.
 //! Inside a tetrahedron the field is linear, so along a ray the surface is crossed at most
 //! once, at one point found exactly from the ray's entry and exit values; there the surface
-//! adds one *layer* ([`Shader::layer`]) between the cloud pieces in front of and behind it:
+//! adds one *layer* (`Shader::layer`) between the cloud pieces in front of and behind it:
 //!
 //! `I = (1 − T)·(ka·C + Σ kd·max(N·L, 0)·C⊙light) + Σ ks·max(N·H, 0)^shininess·light`
 //!
