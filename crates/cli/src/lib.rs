@@ -12,6 +12,7 @@ mod mesh_cmd;
 pub mod progress;
 mod render_cmd;
 pub mod scene;
+pub mod surfaces;
 
 /// Renders scattered 3D scalar data as a glowing density cloud with contour surfaces.
 #[derive(Parser, Debug)]

@@ -24,10 +24,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use tetcloud_geom::DVec3;
 use tetcloud_order::{PowerSort, SortDirection, View};
-use tetcloud_render::{
-    render_appearance, Appearance, ClipPlane, Contour, Image, Light, Projection, RenderOptions,
-    Surfaces, Transparency,
-};
+use tetcloud_render::{render_appearance, Appearance, Image, Projection, RenderOptions};
 
 use crate::input::{check_output_extension, load_points, GradientArg, InputArgs};
 
@@ -139,51 +136,6 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     pool.install(|| run_in_pool(args, &scene_file, samples))
 }
 
-/// The scene's contours, lights and clip planes as the renderer takes them; caps are coloured
-/// over the data's value range.
-fn surfaces(scene: &scene::Scene, values: &[f64]) -> anyhow::Result<Surfaces> {
-    let contours = scene
-        .contours
-        .iter()
-        .map(|c| Contour {
-            value: c.value,
-            color: c.color,
-            transparency: match c.surface {
-                scene::SurfaceKind::Opacity(a) => Transparency::Opacity(a),
-                scene::SurfaceKind::Glass(k) => Transparency::Glass(k),
-            },
-            ka: c.ka,
-            kd: c.kd,
-            ks: c.ks,
-            shininess: c.shininess,
-        })
-        .collect();
-    let lights = scene
-        .lights
-        .iter()
-        .map(|l| Light {
-            direction: l.direction,
-            color: l.color,
-        })
-        .collect();
-    let clips = scene
-        .clips
-        .iter()
-        .map(|c| ClipPlane {
-            point: c.point,
-            normal: c.normal,
-            cap: c.cap,
-        })
-        .collect();
-    let (lo, hi) = values
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
-    let range = if lo <= hi { [lo, hi] } else { [0.0, 1.0] };
-    Surfaces::new(contours, lights, clips, range).context("invalid contours, lights or clip planes")
-}
-
 fn run_in_pool(
     args: &RenderArgs,
     scene_file: &scene::SceneFile,
@@ -223,7 +175,13 @@ fn run_in_pool(
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }
-    let surfaces = surfaces(&scene, &values)?;
+    let (vmin, vmax) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let surfaces = crate::surfaces::surfaces(&scene, [vmin, vmax])
+        .context("invalid contours, lights or clip planes")?;
 
     // Vertex gradients give the contours their normals; only contours need them.
     let t = Instant::now();

@@ -169,8 +169,8 @@ impl Job {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
                 (a.min(v), b.max(v))
             });
-        let surfaces =
-            scene::surfaces(&resolved, [vmin, vmax]).with_context(|| self.file.context.clone())?;
+        let surfaces = tetcloud_cli::surfaces::surfaces(&resolved, [vmin, vmax])
+            .with_context(|| self.file.context.clone())?;
         let gradients = if resolved.contours.is_empty() {
             None
         } else {

@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release -p tetcloud-render --example frame_timing -- [paper|big|small] [runs]`
 //! prints the minimum frame time over `runs` (default 20) and the frame's counters.
-//! `CONTOUR=1` adds the bench's translucent lit contour surface at `f = 0.5` (vertex gradients
+//! `SAMPLES=n` takes n×n rays per pixel. `CONTOUR=1` adds the bench's translucent lit contour surface at `f = 0.5` (vertex gradients
 //! by least squares); `OUT=file.png` writes the last frame.
 
 #![allow(missing_docs, clippy::unwrap_used)]
@@ -65,6 +65,10 @@ fn main() {
     let mut opts = RenderOptions::default();
     if let Some(ts) = std::env::var("TILE").ok().and_then(|s| s.parse().ok()) {
         opts.tile_size = ts;
+    }
+    // SAMPLES=n: n×n rays per pixel.
+    if let Some(n) = std::env::var("SAMPLES").ok().and_then(|s| s.parse().ok()) {
+        opts.samples = n;
     }
     // FAST=1: the approximate mode, and its error against the exact mode.
     let contour = std::env::var("CONTOUR").is_ok();
