@@ -4,7 +4,8 @@
 
 use proptest::prelude::*;
 use rand::Rng;
-use tetcloud_geom::DVec3;
+use tetcloud_geom::predicates::orient2d;
+use tetcloud_geom::{DVec3, Orientation};
 use tetcloud_planar::{
     detect_plane, isolines_linear, isolines_on_grid, Grid, Interpolation, PlanarMesh,
 };
@@ -43,6 +44,16 @@ fn interior_points(mesh: &PlanarMesh, seed: u64, n: usize) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// Whether `q` is strictly inside the convex hull, by exact `orient2d` against its edges.
+fn strictly_inside_hull(mesh: &PlanarMesh, q: [f64; 2]) -> bool {
+    let p = mesh.points();
+    let hull = mesh.hull();
+    (0..hull.len()).all(|k| {
+        let (a, b) = (p[hull[k] as usize], p[hull[(k + 1) % hull.len()] as usize]);
+        orient2d(a, b, q) == Orientation::Positive
+    })
+}
+
 proptest! {
     #![proptest_config(config(48))]
 
@@ -68,7 +79,12 @@ proptest! {
             let eval = mesh.evaluator(method);
             for q in interior_points(&mesh, seed ^ 1, 50) {
                 let v = eval.value(q);
-                prop_assert!(v.is_some(), "{method:?} at {q:?} inside the hull gave None");
+                if v.is_none() {
+                    // Rounding the convex combination can push it out of a hull sliver:
+                    // allowed only if it is, exactly, not strictly inside the hull.
+                    prop_assert!(!strictly_inside_hull(&mesh, q), "{method:?} at {q:?} inside the hull gave None");
+                    continue;
+                }
                 let err = (v.unwrap_or(f64::NAN) - f(q)).abs();
                 prop_assert!(err <= 1e-12 * magnitude, "{method:?}: error {err:e} at {q:?} (scale {magnitude:e})");
             }
