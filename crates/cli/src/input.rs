@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Args;
-use tetcloud_io::{load_csv, CsvOptions, PointCloud};
+use tetcloud_io::{load_csv, CsvOptions, PointCloud, ZColumn};
 
 /// Where the samples come from.
 #[derive(Args, Debug, Clone)]
@@ -45,6 +45,9 @@ pub fn load_points(args: &InputArgs) -> anyhow::Result<PointCloud> {
         value: args.value.clone(),
         skip_invalid: args.skip_invalid,
         merge_tolerance: args.merge_tolerance,
+        // A file without a z column is planar data (`planar_cmd`); the 3D steps refuse it
+        // as coplanar.
+        z_column: ZColumn::Optional,
         ..CsvOptions::default()
     };
     let cloud = load_csv(&args.path, &opts)
@@ -59,10 +62,15 @@ pub fn load_points(args: &InputArgs) -> anyhow::Result<PointCloud> {
         }
     }
     eprintln!(
-        "loaded {} points from {} (value column \"{}\"); merged {} duplicate rows",
+        "loaded {} points from {} (value column \"{}\"{}); merged {} duplicate rows",
         cloud.points.len(),
         args.path.display(),
         cloud.value_name,
+        if cloud.coordinate_names[2].is_none() {
+            ", no z column: planar data"
+        } else {
+            ""
+        },
         cloud.merged_duplicates
     );
     Ok(cloud)

@@ -9,6 +9,7 @@ mod contour_cmd;
 pub mod input;
 pub mod memory;
 mod mesh_cmd;
+pub mod planar_cmd;
 pub mod progress;
 mod render_cmd;
 pub mod scene;
@@ -29,6 +30,8 @@ enum Command {
     Render(render_cmd::RenderArgs),
     /// Extract isosurfaces (marching tetrahedra) and write them (.ply, .vtp or .obj).
     Contour(contour_cmd::ContourArgs),
+    /// Draw planar data (no z column, or coplanar points) as a 2D map with isolines (PNG).
+    Planar(planar_cmd::PlanarArgs),
 }
 
 /// Runs the command line and maps errors to an exit code: 0 on success, 1 on any error
@@ -40,6 +43,7 @@ pub fn main() -> ExitCode {
         Command::Mesh(args) => mesh_cmd::run(&args),
         Command::Render(args) => render_cmd::run(&args),
         Command::Contour(args) => contour_cmd::run(&args),
+        Command::Planar(args) => planar_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
