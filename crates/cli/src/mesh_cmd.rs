@@ -1,5 +1,10 @@
 //! `tetcloud mesh`: load a point cloud, tetrahedralize it (3D Delaunay), optionally validate
 //! the result, and write it for ParaView.
+//!
+//! Planar input (no z column, or coplanar points: [`crate::planar_cmd::detect`]) is
+//! triangulated in 2D instead and written as VTK XML poly data (`.vtp`): triangles in their
+//! original 3D positions, counter-clockwise about the plane frame's normal (the `Normals`
+//! array), the value as point data.
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -16,8 +21,9 @@ use crate::progress::Progress;
 pub struct MeshArgs {
     #[command(flatten)]
     pub input: InputArgs,
-    /// Where to write the mesh: `.vtu` (VTK XML, binary) or `.vtk` (legacy ASCII). Without
-    /// it, the mesh is built (and timed, and validated) but not written.
+    /// Where to write the mesh: `.vtu` (VTK XML, binary) or `.vtk` (legacy ASCII); for planar
+    /// input (triangles) `.vtp` (VTK XML poly data). Without it, the mesh is built (and timed,
+    /// and validated) but not written.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Check the result: exact orientation, symmetric adjacency, Euler's relation, the
@@ -29,16 +35,32 @@ pub struct MeshArgs {
     pub timings: bool,
 }
 
+fn is_vtp(path: &std::path::Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("vtp"))
+}
+
 /// Runs `tetcloud mesh`.
 pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
     if let Some(out) = &args.output {
-        crate::input::check_output_extension(out, &["vtu", "vtk"])?;
+        crate::input::check_output_extension(out, &["vtu", "vtk", "vtp"])?;
         tetcloud_io::check_writable(out)
             .with_context(|| format!("cannot write {}", out.display()))?;
     }
     let t_load = Instant::now();
     let mut cloud = load_points(&args.input)?;
     let load_time = t_load.elapsed();
+    if let Some(frame) = crate::planar_cmd::detect(&cloud) {
+        return crate::planar_cmd::write_triangles(&cloud, &frame, args.output.as_deref());
+    }
+    if let Some(out) = args.output.as_ref().filter(|o| is_vtp(o)) {
+        anyhow::bail!(
+            "cannot write {}: .vtp holds the triangles of planar data, but {} spans a volume; write its tetrahedra to .vtu or .vtk",
+            out.display(),
+            args.input.path.display()
+        );
+    }
     if args.output.is_none() {
         // Nothing will be written: do not hold the values through the triangulation.
         cloud.values = Vec::new();

@@ -168,6 +168,79 @@ pub fn triangulate(cloud: &PointCloud, frame: &PlaneFrame) -> anyhow::Result<Pla
         .with_context(|| format!("cannot triangulate {} in its plane", cloud.path.display()))
 }
 
+/// `tetcloud mesh` for planar input: the 2D triangulation, written to `output` as `.vtp`
+/// (triangles at the points' 3D positions, the plane's normal as `Normals`, the value as point
+/// data), or only reported without an output.
+///
+/// # Errors
+/// An output that is not `.vtp`, a triangulation or write failure.
+pub fn write_triangles(
+    cloud: &PointCloud,
+    frame: &PlaneFrame,
+    output: Option<&Path>,
+) -> anyhow::Result<()> {
+    if let Some(out) = output {
+        if !out
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("vtp"))
+        {
+            bail!(
+                "cannot write {}: {} is planar data, a triangle mesh: write it to .vtp (VTK XML poly data)",
+                out.display(),
+                cloud.path.display()
+            );
+        }
+    }
+    let mesh = triangulate(cloud, frame)?;
+    let positions: Vec<DVec3> = mesh
+        .input_index()
+        .iter()
+        .map(|&i| cloud.points[i as usize])
+        .collect();
+    // Projecting a tilted plane rounds the 2D coordinates, so three exactly collinear points
+    // (along the hull, say) can become a sliver triangle in 2D; it has no area in 3D and is
+    // left out (decided exactly).
+    let all = mesh.triangles();
+    let triangles: Vec<[u32; 3]> = all
+        .iter()
+        .copied()
+        .filter(|t| {
+            let [a, b, c] = t.map(|v| positions[v as usize]);
+            !tetcloud_geom::collinear(a, b, c)
+        })
+        .collect();
+    eprintln!(
+        "planar data: {} points -> {} triangles{} (2D Delaunay in the plane with normal ({:.4}, {:.4}, {:.4}))",
+        mesh.num_vertices(),
+        triangles.len(),
+        match all.len() - triangles.len() {
+            0 => String::new(),
+            k => format!(", {k} without area in 3D left out"),
+        },
+        frame.normal.x + 0.0,
+        frame.normal.y + 0.0,
+        frame.normal.z + 0.0,
+    );
+    let Some(out) = output else {
+        return Ok(());
+    };
+    let normals = vec![frame.normal; positions.len()];
+    tetcloud_io::vtk::write_vtp(
+        out,
+        &tetcloud_io::surface::SurfaceView {
+            positions: &positions,
+            normals: &normals,
+            values: &mesh.values(),
+            value_name: &cloud.value_name,
+            triangles: &triangles,
+        },
+    )
+    .with_context(|| format!("cannot write {}", out.display()))?;
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}
+
 /// Colour map, isolines and legend bands from the scene (or the defaults).
 struct Styling {
     colors: ColorMap,

@@ -429,3 +429,20 @@ mod tests {
         assert_eq!(area, 2.0);
     }
 }
+
+#[cfg(test)]
+mod orientation_tests {
+    use super::*;
+
+    #[test]
+    fn triangles_are_counter_clockwise() {
+        let pts = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.3, 0.6]];
+        let mesh = PlanarMesh::new(&pts, &[0.0; 5]).unwrap();
+        let p = mesh.points();
+        for t in mesh.triangles() {
+            let [a, b, c] = t.map(|v| p[v as usize]);
+            let cross = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+            assert!(cross > 0.0, "{t:?} is clockwise");
+        }
+    }
+}
