@@ -10,6 +10,7 @@ pub mod input;
 pub mod memory;
 mod mesh_cmd;
 pub mod planar_cmd;
+mod probe_cmd;
 pub mod progress;
 mod render_cmd;
 pub mod scene;
@@ -32,6 +33,8 @@ enum Command {
     Contour(contour_cmd::ContourArgs),
     /// Draw planar data (no z column, or coplanar points) as a 2D map with isolines (PNG).
     Planar(planar_cmd::PlanarArgs),
+    /// Interpolated value and gradient at query points (CSV; NaN outside the hull).
+    Probe(probe_cmd::ProbeArgs),
 }
 
 /// Runs the command line and maps errors to an exit code: 0 on success, 1 on any error
@@ -44,6 +47,7 @@ pub fn main() -> ExitCode {
         Command::Render(args) => render_cmd::run(&args),
         Command::Contour(args) => contour_cmd::run(&args),
         Command::Planar(args) => planar_cmd::run(&args),
+        Command::Probe(args) => probe_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
