@@ -44,9 +44,11 @@ fn planar_maps_the_shipped_planar_file() {
             .pixels()
             .any(|p| p[0] > 230 && p[1] > 210 && p[2] < 80));
         // Its coolest values, dark violet.
-        assert!(image
-            .pixels()
-            .any(|p| p[0] > 55 && p[0] < 80 && p[1] < 30 && p[2] > 70 && p[2] < 100));
+        assert!(image.pixels().any(|p| p[0] > 55
+            && p[0] < 80
+            && p[1] < 30
+            && p[2] > 70
+            && p[2] < 100));
     }
 }
 
@@ -115,7 +117,11 @@ fn planar_refuses_volumes_and_bad_outputs_without_leaving_files() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("torus.png");
     let err = run_fails(
-        tetcloud().arg("planar").arg(data("torus.csv")).arg("-o").arg(&png),
+        tetcloud()
+            .arg("planar")
+            .arg(data("torus.csv"))
+            .arg("-o")
+            .arg(&png),
         1,
     );
     assert!(err.contains("not planar"), "{err}");
@@ -137,5 +143,9 @@ fn planar_refuses_volumes_and_bad_outputs_without_leaving_files() {
         1,
     );
     assert!(err.contains("spans a volume"), "{err}");
-    assert!(files_in(dir.path()).is_empty(), "{:?}", files_in(dir.path()));
+    assert!(
+        files_in(dir.path()).is_empty(),
+        "{:?}",
+        files_in(dir.path())
+    );
 }

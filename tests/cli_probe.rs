@@ -13,7 +13,9 @@ fn probe_returns_a_linear_field_and_nan_outside() {
     let mut data = String::from("x,y,z,temperature\n");
     let mut state = 12345u64;
     let mut next = || {
-        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
     for _ in 0..500 {
@@ -40,10 +42,17 @@ fn probe_returns_a_linear_field_and_nan_outside() {
             .arg("-o")
             .arg(&out),
     );
-    assert!(stderr(&run).contains("1 of 52 query points are outside"), "{}", stderr(&run));
+    assert!(
+        stderr(&run).contains("1 of 52 query points are outside"),
+        "{}",
+        stderr(&run)
+    );
     let text = std::fs::read_to_string(&out).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("x,y,z,temperature,grad_x,grad_y,grad_z,location"));
+    assert_eq!(
+        lines.next(),
+        Some("x,y,z,temperature,grad_x,grad_y,grad_z,location")
+    );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 52);
     for (k, row) in rows.iter().enumerate() {
@@ -55,14 +64,30 @@ fn probe_returns_a_linear_field_and_nan_outside() {
         }
         assert_eq!(row[7], "inside", "row {k}");
         let exact = f(n[0], n[1], n[2]);
-        assert!((n[3] - exact).abs() <= 1e-12 * 6.0, "row {k}: {} vs {exact}", n[3]);
-        assert!((n[4] - 0.5).abs() < 1e-6 && (n[5] + 3.0).abs() < 1e-6 && (n[6] - 1.25).abs() < 1e-6);
+        assert!(
+            (n[3] - exact).abs() <= 1e-12 * 6.0,
+            "row {k}: {} vs {exact}",
+            n[3]
+        );
+        assert!(
+            (n[4] - 0.5).abs() < 1e-6 && (n[5] + 3.0).abs() < 1e-6 && (n[6] - 1.25).abs() < 1e-6
+        );
     }
     // Stdout without -o; --at repeated.
-    let run = run_ok(tetcloud().arg("probe").arg(&input).args(["--at", "0.5,0.5,0.5", "--at", "9,9,9"]));
+    let run =
+        run_ok(
+            tetcloud()
+                .arg("probe")
+                .arg(&input)
+                .args(["--at", "0.5,0.5,0.5", "--at", "9,9,9"]),
+        );
     let stdout = String::from_utf8_lossy(&run.stdout);
     assert_eq!(stdout.lines().count(), 3, "{stdout}");
-    assert!(stdout.lines().nth(2).unwrap().ends_with("NaN,NaN,NaN,NaN,outside"));
+    assert!(stdout
+        .lines()
+        .nth(2)
+        .unwrap()
+        .ends_with("NaN,NaN,NaN,NaN,outside"));
 }
 
 #[test]
@@ -76,7 +101,13 @@ fn probe_reports_bad_queries() {
     let q = dir.path().join("q.csv");
     std::fs::write(&q, "x,y,z\n0,0,0\n1,one,2\n").unwrap();
     let err = run_fails(
-        tetcloud().arg("probe").arg(&input).arg("--points").arg(&q).arg("-o").arg(dir.path().join("o.csv")),
+        tetcloud()
+            .arg("probe")
+            .arg(&input)
+            .arg("--points")
+            .arg(&q)
+            .arg("-o")
+            .arg(dir.path().join("o.csv")),
         1,
     );
     assert!(err.contains("q.csv:3:2:"), "{err}");

@@ -22,8 +22,8 @@ use tetcloud_annotate::{annotate, linear_ticks, Annotations, Axes, Legend, Legen
 use tetcloud_geom::DVec3;
 use tetcloud_io::PointCloud;
 use tetcloud_planar::{
-    detect_plane, render_map, ColorBand, ColorMap, Interpolation, IsolineStyle, Margins,
-    MapStyle, MapView, PlanarMesh, PlaneFrame,
+    detect_plane, render_map, ColorBand, ColorMap, Interpolation, IsolineStyle, MapStyle, MapView,
+    Margins, PlanarMesh, PlaneFrame,
 };
 use tetcloud_render::{Background, Camera, ColorMode, Projection, TransferFunction};
 
@@ -103,7 +103,14 @@ pub fn run(args: &PlanarArgs) -> anyhow::Result<()> {
         levels: args.levels.clone(),
         show_points: !args.no_points,
     };
-    draw(&cloud, &frame, &scene_file, args.scene.as_deref(), &args.output, &options)
+    draw(
+        &cloud,
+        &frame,
+        &scene_file,
+        args.scene.as_deref(),
+        &args.output,
+        &options,
+    )
 }
 
 /// The hook for `tetcloud render`: draws planar input (found by [`detect`]) as a map to the
@@ -120,14 +127,27 @@ pub fn render_detected(
     exr: Option<&Path>,
 ) -> anyhow::Result<()> {
     if exr.is_some() {
-        bail!("{}: planar data is drawn as a 2D map (PNG); an EXR output needs 3D data", cloud.path.display());
+        bail!(
+            "{}: planar data is drawn as a 2D map (PNG); an EXR output needs 3D data",
+            cloud.path.display()
+        );
     }
     let Some(output) = output else {
-        bail!("{}: planar data is drawn as a 2D map: give -o OUT.png", cloud.path.display());
+        bail!(
+            "{}: planar data is drawn as a 2D map: give -o OUT.png",
+            cloud.path.display()
+        );
     };
     eprintln!("planar data: drawing a 2D map (see `tetcloud planar --help` for its options)");
     let scene_file = load_scene(scene_path)?;
-    draw(cloud, frame, &scene_file, scene_path, output, &MapOptions::default())
+    draw(
+        cloud,
+        frame,
+        &scene_file,
+        scene_path,
+        output,
+        &MapOptions::default(),
+    )
 }
 
 /// What `render`'s hook and `planar` share.
@@ -315,9 +335,10 @@ fn styling(
         Background::Color(c) if scene_file.background.is_some() => c,
         _ => MapStyle::for_size(512, 512).background,
     };
-    let size = scene_file.camera.as_ref().and_then(|c| {
-        (c.width.is_some() || c.height.is_some()).then(|| scene_file.image_size())
-    });
+    let size = scene_file
+        .camera
+        .as_ref()
+        .and_then(|c| (c.width.is_some() || c.height.is_some()).then(|| scene_file.image_size()));
     Ok(Styling {
         colors,
         isolines,
@@ -335,7 +356,13 @@ fn bands_of(tf: &TransferFunction) -> ColorMap {
             .map(|b| {
                 let sigma = b.sigma.unwrap_or([1.0; 3]);
                 let limit = |c: [f64; 3]| -> [f64; 3] {
-                    std::array::from_fn(|k| if sigma[k] > 0.0 { c[k] / sigma[k] } else { c[k] })
+                    std::array::from_fn(|k| {
+                        if sigma[k] > 0.0 {
+                            c[k] / sigma[k]
+                        } else {
+                            c[k]
+                        }
+                    })
                 };
                 let hi = match tf.mode() {
                     ColorMode::Mixture => b.color_hi.unwrap_or(b.color),
@@ -380,7 +407,9 @@ fn image_size(given: Option<(u32, u32)>, lo: [f64; 2], hi: [f64; 2]) -> (u32, u3
     for _ in 0..3 {
         let m = margins(width, height);
         let inner_w = f64::from(width) - m.left - m.right;
-        height = (inner_w * aspect + m.top + m.bottom).round().clamp(300.0, 1800.0) as u32;
+        height = (inner_w * aspect + m.top + m.bottom)
+            .round()
+            .clamp(300.0, 1800.0) as u32;
     }
     (width, height)
 }
@@ -395,7 +424,13 @@ fn draw(
 ) -> anyhow::Result<()> {
     let mesh = triangulate(cloud, frame)?;
     let range = mesh.value_range();
-    let styling = styling(scene_file, scene_path, cloud, range, options.levels.as_deref())?;
+    let styling = styling(
+        scene_file,
+        scene_path,
+        cloud,
+        range,
+        options.levels.as_deref(),
+    )?;
     let (lo, hi) = mesh.bounds();
     let (width, height) = image_size(styling.size, lo, hi);
     let view = MapView::fit(lo, hi, width, height, margins(width, height));
@@ -495,7 +530,8 @@ fn legend(title: &str, styling: &Styling, range: [f64; 2]) -> Legend {
     let mut legend = Legend::new(title, Scale::Linear);
     let (mut lo, mut hi) = (range[0], range[1]);
     for b in styling.colors.bands() {
-        legend = legend.with_band(LegendBand::new(b.lo, b.hi, b.color_lo).with_color_hi(b.color_hi));
+        legend =
+            legend.with_band(LegendBand::new(b.lo, b.hi, b.color_lo).with_color_hi(b.color_hi));
         lo = lo.min(b.lo);
         hi = hi.max(b.hi);
     }

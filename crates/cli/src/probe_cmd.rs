@@ -87,7 +87,11 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
         .filter(|&k| samples[k].location == Location::Outside)
         .collect();
     if !outside.is_empty() {
-        let shown: Vec<String> = outside.iter().take(10).map(|k| (k + 1).to_string()).collect();
+        let shown: Vec<String> = outside
+            .iter()
+            .take(10)
+            .map(|k| (k + 1).to_string())
+            .collect();
         eprintln!(
             "note: {} of {} query points are outside the data's convex hull: their value and gradient are NaN (query {}{})",
             outside.len(),
@@ -126,7 +130,10 @@ fn to_csv(value_name: &str, queries: &[DVec3], samples: &[Sample], smooth: bool)
     out += ",location\n";
     for (q, s) in queries.iter().zip(samples) {
         let g = s.gradient;
-        out += &format!("{:?},{:?},{:?},{:?},{:?},{:?},{:?}", q.x, q.y, q.z, s.value, g.x, g.y, g.z);
+        out += &format!(
+            "{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            q.x, q.y, q.z, s.value, g.x, g.y, g.z
+        );
         if let Some(h) = s.smooth_gradient.filter(|_| smooth) {
             out += &format!(",{:?},{:?},{:?}", h.x, h.y, h.z);
         }
@@ -147,19 +154,27 @@ fn read_queries(path: &Path) -> anyhow::Result<Vec<DVec3>> {
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
     let Some((_, header)) = lines.next() else {
-        bail!("{}: the file is empty (expected a header naming x, y, z)", path.display());
+        bail!(
+            "{}: the file is empty (expected a header naming x, y, z)",
+            path.display()
+        );
     };
     let split = |l: &str| -> Vec<String> {
         let delim = [',', ';', '\t'].into_iter().find(|d| header.contains(*d));
         match delim {
-            Some(d) => l.split(d).map(|c| c.trim().trim_matches('"').to_owned()).collect(),
+            Some(d) => l
+                .split(d)
+                .map(|c| c.trim().trim_matches('"').to_owned())
+                .collect(),
             None => l.split_whitespace().map(str::to_owned).collect(),
         }
     };
     let names = split(header);
     let column = |axis: char| -> anyhow::Result<usize> {
         let exact: Vec<usize> = (0..names.len())
-            .filter(|&i| names[i].len() == 1 && names[i].starts_with([axis, axis.to_ascii_uppercase()]))
+            .filter(|&i| {
+                names[i].len() == 1 && names[i].starts_with([axis, axis.to_ascii_uppercase()])
+            })
             .collect();
         let found = if exact.is_empty() {
             (0..names.len())
@@ -176,7 +191,11 @@ fn read_queries(path: &Path) -> anyhow::Result<Vec<DVec3>> {
         match found.as_slice() {
             [i] => Ok(*i),
             [] => bail!("{}:1: no {axis} column among {names:?}", path.display()),
-            _ => bail!("{}:1: several {axis} columns: {:?}", path.display(), found.iter().map(|&i| &names[i]).collect::<Vec<_>>()),
+            _ => bail!(
+                "{}:1: several {axis} columns: {:?}",
+                path.display(),
+                found.iter().map(|&i| &names[i]).collect::<Vec<_>>()
+            ),
         }
     };
     let cols = [column('x')?, column('y')?, column('z')?];

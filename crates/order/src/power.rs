@@ -63,11 +63,14 @@ use std::collections::BinaryHeap;
 use rayon::prelude::*;
 use tetcloud_geom::{insphere, orient3d, DVec3, Orientation, SphereSide, TetMesh, NO_NEIGHBOR};
 
+mod clusters;
+
 use crate::cycle::find_cycle;
 use crate::key::{tet_key, KeyBound};
 use crate::radix::{item, key_bits, sort_items, SortAlgorithm};
 use crate::spatial::morton_order;
 use crate::{Cycle, OrderError, SortDirection, View};
+use clusters::Clusters;
 
 /// Tets per parallel work item in the key and check passes.
 const CHUNK: usize = 4096;
@@ -93,6 +96,9 @@ const CHUNK: usize = 4096;
 #[derive(Clone, Debug)]
 pub struct PowerSort<'m> {
     mesh: &'m TetMesh,
+    /// Tets sharing a circumsphere exactly, sorted as one item and ordered directly (module
+    /// `clusters`); `None` when no two tets share a sphere.
+    clusters: Option<Clusters>,
     origin: DVec3,
     /// Tets in a spatially coherent order (Morton order of their centroids), so that the face
     /// check's accesses to a neighbour's data mostly hit the cache. All per-tet arrays below
@@ -138,8 +144,9 @@ pub struct OrderStats {
     pub intervals: usize,
     /// Cells inside those intervals.
     pub repaired_cells: usize,
-    /// Interior faces whose keys were too close (or whose face is not certified locally
-    /// Delaunay) to skip the exact side test.
+    /// Interior faces decided by the exact side test: those whose keys were too close (or
+    /// whose face is not certified locally Delaunay) to skip it, and the faces inside
+    /// cospherical clusters, which are ordered by it directly.
     pub exact_tests: usize,
 }
 
@@ -266,6 +273,7 @@ impl<'m> PowerSort<'m> {
         let mut powers = vec![0.0; nt];
         let mut center_errors = vec![0.0; nt];
         let mut exact_faces = vec![0u8; nt];
+        let mut cospherical = vec![0u8; nt];
         let mut centroids = vec![[0.0f32; 3]; nt];
         centroids
             .par_chunks_mut(CHUNK)
@@ -283,8 +291,9 @@ impl<'m> PowerSort<'m> {
             .zip(center_errors.par_chunks_mut(CHUNK))
             .zip(exact_faces.par_chunks_mut(CHUNK))
             .zip(neighbors.par_chunks_mut(CHUNK))
+            .zip(cospherical.par_chunks_mut(CHUNK))
             .enumerate()
-            .try_for_each(|(ci, ((((cs, ps), es), fs), ns))| {
+            .try_for_each(|(ci, (((((cs, ps), es), fs), ns), sph))| {
                 for k in 0..cs.len() {
                     let slot = ci * CHUNK + k;
                     let t = order[slot] as usize;
@@ -300,12 +309,16 @@ impl<'m> PowerSort<'m> {
                             rank[n as usize]
                         }
                     });
-                    fs[k] = uncertified_faces(mesh, t, |n| rank[n as usize] as usize > slot);
+                    (fs[k], sph[k]) =
+                        uncertified_faces(mesh, t, |n| rank[n as usize] as usize > slot);
                 }
                 Ok(())
             })?;
+        let clusters = Clusters::find(&neighbors, &cospherical, &order);
+        drop(cospherical);
         Ok(PowerSort {
             mesh,
+            clusters,
             origin,
             order,
             rank,
@@ -355,10 +368,14 @@ impl<'m> PowerSort<'m> {
         let (keys, mut items) = self.keys(view);
         let mut cells = self.sorted(&keys, &mut items);
         drop(items);
+        let mut cluster_tests = 0;
+        if let Some(cl) = &self.clusters {
+            (cells, cluster_tests) = self.expand_clusters(cl, &cells, view)?;
+        }
         let (mut violations, exact_tests) = self.violations(&keys, view);
         let mut stats = OrderStats {
             violations: violations.len(),
-            exact_tests,
+            exact_tests: exact_tests + cluster_tests,
             ..OrderStats::default()
         };
         if !violations.is_empty() {
@@ -397,29 +414,49 @@ impl<'m> PowerSort<'m> {
         // The hull sentinel: above every finite interval, so hull faces are skipped by the
         // separation test (and explicitly in the slow path).
         intervals[n] = [f32::INFINITY, f32::INFINITY];
-        let mut items = vec![0u64; n];
-        intervals[..n]
-            .par_chunks_mut(CHUNK)
-            .zip(items.par_chunks_mut(CHUNK))
-            .enumerate()
-            .for_each(|(ci, (out, its))| {
-                let base = ci * CHUNK;
-                let range = base..base + out.len();
-                let cs = &self.centers[range.clone()];
-                let ps = &self.powers[range.clone()];
-                let es = &self.center_errors[range];
-                for (k, ((o, it), (c, (&p, &e)))) in out
-                    .iter_mut()
-                    .zip(its.iter_mut())
-                    .zip(cs.iter().zip(ps.iter().zip(es)))
-                    .enumerate()
-                {
-                    let key = key_fn.eval(*c, p);
-                    let b = bound.bound(e, *c, key);
-                    *o = [f32_below((key - b) * scale), f32_above((key + b) * scale)];
-                    *it = item(quantize.apply(key), self.order[base + k]);
-                }
-            });
+        let slot_key = |slot: usize| -> ([f32; 2], u64) {
+            let (c, p, e) = (
+                self.centers[slot],
+                self.powers[slot],
+                self.center_errors[slot],
+            );
+            let key = key_fn.eval(c, p);
+            let b = bound.bound(e, c, key);
+            (
+                [f32_below((key - b) * scale), f32_above((key + b) * scale)],
+                item(quantize.apply(key), self.order[slot]),
+            )
+        };
+        let items = if let Some(cl) = &self.clusters {
+            // One item per cluster, keyed by its first member; every member gets that key's
+            // interval, which holds all their (equal) exact keys.
+            let per_cluster: Vec<([f32; 2], u64)> = (0..cl.len())
+                .into_par_iter()
+                .with_min_len(CHUNK)
+                .map(|c| slot_key(cl.members(c)[0] as usize))
+                .collect();
+            intervals[..n]
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(ci, out)| {
+                    for (k, o) in out.iter_mut().enumerate() {
+                        *o = per_cluster[cl.of_slot[ci * CHUNK + k] as usize].0;
+                    }
+                });
+            per_cluster.into_iter().map(|(_, it)| it).collect()
+        } else {
+            let mut items = vec![0u64; n];
+            intervals[..n]
+                .par_chunks_mut(CHUNK)
+                .zip(items.par_chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(|(ci, (out, its))| {
+                    for (k, (o, it)) in out.iter_mut().zip(its.iter_mut()).enumerate() {
+                        (*o, *it) = slot_key(ci * CHUNK + k);
+                    }
+                });
+            items
+        };
         (
             Keys {
                 intervals,
@@ -467,6 +504,41 @@ impl<'m> PowerSort<'m> {
         cells
     }
 
+    /// The sorted cluster representatives expanded into their members, each cluster in its
+    /// own exact topological order for `view` (module `clusters`), in parallel over runs of
+    /// clusters.
+    fn expand_clusters(
+        &self,
+        cl: &Clusters,
+        reps: &[u32],
+        view: &View,
+    ) -> Result<(Vec<u32>, usize), OrderError> {
+        let cluster_of = |rep: u32| cl.of_slot[self.rank[rep as usize] as usize] as usize;
+        let mut cells = vec![0u32; self.centers.len()];
+        let mut jobs: Vec<(&[u32], &mut [u32])> = Vec::new();
+        let mut rest: &mut [u32] = &mut cells;
+        for run in reps.chunks(CHUNK) {
+            let size: usize = run.iter().map(|&r| cl.members(cluster_of(r)).len()).sum();
+            let (head, tail) = rest.split_at_mut(size);
+            jobs.push((run, head));
+            rest = tail;
+        }
+        let tested = jobs
+            .into_par_iter()
+            .map(|(run, out)| {
+                let (mut at, mut tested) = (0, 0);
+                for &rep in run {
+                    let c = cluster_of(rep);
+                    let len = cl.members(c).len();
+                    tested += self.order_cluster(cl, c, view, &mut out[at..at + len])?;
+                    at += len;
+                }
+                Ok::<usize, OrderError>(tested)
+            })
+            .try_reduce(|| 0, |a, b| Ok(a + b))?;
+        Ok((cells, tested))
+    }
+
     /// Every interior face whose exact constraint the order of [`Keys::cmp`] breaks, as
     /// `(front, back)`, and the number of faces that needed the exact test. A face is skipped
     /// when it is certified ([`PowerSort::new`]) and its key intervals are disjoint: then
@@ -495,6 +567,10 @@ impl<'m> PowerSort<'m> {
                         let separated = (xh < yl) | (yh < xl);
                         need |= u8::from((ns > slot) & !separated) << i;
                     }
+                    // Faces inside a cluster hold by construction (module `clusters`).
+                    if let Some(cl) = &self.clusters {
+                        need &= !cl.internal[slot as usize];
+                    }
                     if need == 0 {
                         continue;
                     }
@@ -512,7 +588,14 @@ impl<'m> PowerSort<'m> {
                                 Orientation::Positive => (n, t),
                                 Orientation::Zero => continue,
                             };
-                        if keys.cmp(front, back) == Ordering::Greater {
+                        // Across clusters, the sorted order is that of the representatives.
+                        let (f, b) = match &self.clusters {
+                            Some(cl) => {
+                                (cl.rep_of_tet[front as usize], cl.rep_of_tet[back as usize])
+                            }
+                            None => (front, back),
+                        };
+                        if keys.cmp(f, b) == Ordering::Greater {
                             found.push((front, back));
                         }
                     }
@@ -740,10 +823,14 @@ impl Quantizer {
 /// `λ·orient3d(face, V)` with `λ ≥ 0`: the eye strictly on `t`'s side gives `g(V, t) ≤
 /// g(V, n)`, with equality for every `V` only when the two spheres coincide (then the keys tie
 /// exactly, are never separated, and the face is tested anyway).
-fn uncertified_faces(mesh: &TetMesh, t: usize, visit: impl Fn(u32) -> bool) -> u8 {
+///
+/// The second mask has the faces whose neighbour shares `t`'s circumsphere exactly (its far
+/// vertex is on it): the cospherical clusters are built from them.
+fn uncertified_faces(mesh: &TetMesh, t: usize, visit: impl Fn(u32) -> bool) -> (u8, u8) {
     let p = mesh.tet_points(t);
     let orientation = orient3d(p[0], p[1], p[2], p[3]);
     let mut mask = 0u8;
+    let mut same_sphere = 0u8;
     for (i, &n) in mesh.neighbors[t].iter().enumerate() {
         if n == NO_NEIGHBOR || !visit(n) {
             continue;
@@ -763,8 +850,12 @@ fn uncertified_faces(mesh: &TetMesh, t: usize, visit: impl Fn(u32) -> bool) -> u
             && far.is_some_and(|d| {
                 let d = mesh.points[d as usize];
                 let [a, b, c] = face.map(|v| mesh.points[v as usize]);
+                let side = insphere(p[0], p[1], p[2], p[3], d);
+                if side == SphereSide::On && orientation != Orientation::Zero {
+                    same_sphere |= 1 << i;
+                }
                 let inside = matches!(
-                    (orientation, insphere(p[0], p[1], p[2], p[3], d)),
+                    (orientation, side),
                     (Orientation::Positive, SphereSide::Inside)
                         | (Orientation::Negative, SphereSide::Outside)
                         | (Orientation::Zero, _)
@@ -775,5 +866,5 @@ fn uncertified_faces(mesh: &TetMesh, t: usize, visit: impl Fn(u32) -> bool) -> u
             mask |= 1 << i;
         }
     }
-    mask
+    (mask, same_sphere)
 }

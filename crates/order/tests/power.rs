@@ -410,3 +410,49 @@ proptest! {
         prop_assert_eq!(count.ties, 0);
     }
 }
+
+/// Delaunay meshes of lattices (every cube's tets share one sphere, so they form cospherical
+/// clusters ordered directly): the order is exact from eyes inside, outside, on lattice planes
+/// (through vertices) and at infinity, for integer and decimal (`i/9`) spacings and a lattice
+/// with unequal spacings; the clusters leave (almost) nothing to repair.
+#[test]
+fn delaunay_lattices_are_ordered_cluster_by_cluster() {
+    let lattice = |n: usize, step: DVec3| -> Vec<DVec3> {
+        (0..n * n * n)
+            .map(|i| DVec3::new((i % n) as f64, ((i / n) % n) as f64, (i / (n * n)) as f64) * step)
+            .collect()
+    };
+    for (n, step) in [
+        (6, DVec3::ONE),
+        (7, DVec3::splat(1.0 / 9.0)),
+        (5, DVec3::new(1.0, 0.5, 2.0)),
+    ] {
+        let mesh = delaunay(lattice(n, step));
+        let mut views = views_for(&mesh, n as u64);
+        // Eyes on lattice planes and at a lattice vertex, and axis-aligned directions.
+        views.push(View::Perspective {
+            eye: step * DVec3::new(2.0, 1.5, -3.0),
+        });
+        views.push(View::Perspective {
+            eye: step * DVec3::new(2.0, 2.0, 2.0),
+        });
+        views.push(View::Perspective {
+            eye: step * DVec3::new(-1.0, 2.0, 0.5),
+        });
+        views.push(View::Orthographic {
+            direction: DVec3::X,
+        });
+        views.push(View::Orthographic {
+            direction: DVec3::new(1.0, 1.0, 0.0),
+        });
+        let repaired = sort_and_check(&mesh, &views);
+        // Before the clusters, a lattice view needed one repair per cube face or so; the
+        // clusters' own order leaves only the rare inter-cluster key tie.
+        assert!(
+            repaired * 20 <= mesh.num_tets() * views.len(),
+            "{repaired} violations over {} views of {} tets",
+            views.len(),
+            mesh.num_tets()
+        );
+    }
+}

@@ -81,10 +81,20 @@ impl ColorMap {
     /// ```
     #[must_use]
     pub fn viridis(lo: f64, hi: f64) -> Self {
-        let (lo, hi) = if lo < hi { (lo, hi) } else { (lo - 0.5, lo + 0.5) };
+        let (lo, hi) = if lo < hi {
+            (lo, hi)
+        } else {
+            (lo - 0.5, lo + 0.5)
+        };
         let lin = |c: [u8; 3]| c.map(srgb_to_linear);
         let n = VIRIDIS.len() - 1;
-        let at = |k: usize| if k == n { hi } else { lo + (hi - lo) * k as f64 / n as f64 };
+        let at = |k: usize| {
+            if k == n {
+                hi
+            } else {
+                lo + (hi - lo) * k as f64 / n as f64
+            }
+        };
         Self::new(
             (0..n)
                 .map(|k| ColorBand {
@@ -129,9 +139,24 @@ mod tests {
         let red = [1.0, 0.0, 0.0];
         let blue = [0.0, 0.0, 1.0];
         let map = ColorMap::new(vec![
-            ColorBand { lo: 2.0, hi: 3.0, color_lo: blue, color_hi: blue },
-            ColorBand { lo: 0.0, hi: 2.0, color_lo: red, color_hi: blue },
-            ColorBand { lo: 5.0, hi: f64::NAN, color_lo: red, color_hi: red },
+            ColorBand {
+                lo: 2.0,
+                hi: 3.0,
+                color_lo: blue,
+                color_hi: blue,
+            },
+            ColorBand {
+                lo: 0.0,
+                hi: 2.0,
+                color_lo: red,
+                color_hi: blue,
+            },
+            ColorBand {
+                lo: 5.0,
+                hi: f64::NAN,
+                color_lo: red,
+                color_hi: red,
+            },
         ]);
         assert_eq!(map.bands().len(), 2);
         assert_eq!(map.color(-0.1), None);

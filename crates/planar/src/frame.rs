@@ -137,9 +137,11 @@ pub fn detect_plane(points: &[DVec3]) -> Option<PlaneFrame> {
         return None;
     }
     let a = points[0];
-    let b = *points
-        .iter()
-        .max_by(|p, q| (**p - a).length_squared().total_cmp(&(**q - a).length_squared()))?;
+    let b = *points.iter().max_by(|p, q| {
+        (**p - a)
+            .length_squared()
+            .total_cmp(&(**q - a).length_squared())
+    })?;
     if b == a {
         return None;
     }

@@ -280,8 +280,14 @@ fn discs(cov: &mut [f32], view: &MapView, points: &[[f64; 2]], r_px: f64) {
     let (w, h) = (view.width as i64, view.height as i64);
     for p in points {
         let c = view.to_pixel(*p);
-        let (i0, i1) = (((c[0] - r_px - 1.0).floor() as i64).max(0), ((c[0] + r_px + 1.0).ceil() as i64).min(w - 1));
-        let (j0, j1) = (((c[1] - r_px - 1.0).floor() as i64).max(0), ((c[1] + r_px + 1.0).ceil() as i64).min(h - 1));
+        let (i0, i1) = (
+            ((c[0] - r_px - 1.0).floor() as i64).max(0),
+            ((c[0] + r_px + 1.0).ceil() as i64).min(w - 1),
+        );
+        let (j0, j1) = (
+            ((c[1] - r_px - 1.0).floor() as i64).max(0),
+            ((c[1] + r_px + 1.0).ceil() as i64).min(h - 1),
+        );
         for j in j0..=j1 {
             for i in i0..=i1 {
                 let (dx, dy) = (i as f64 + 0.5 - c[0], j as f64 + 0.5 - c[1]);
@@ -335,7 +341,10 @@ mod tests {
         // Inner area 300 × 250: the 10 × 10 box is limited by the height.
         assert!((v.pixel_size - 0.04).abs() < 1e-15);
         let c = v.to_pixel([15.0, 0.0]);
-        assert!((c[0] - 200.0).abs() < 1e-9 && (c[1] - 145.0).abs() < 1e-9, "{c:?}");
+        assert!(
+            (c[0] - 200.0).abs() < 1e-9 && (c[1] - 145.0).abs() < 1e-9,
+            "{c:?}"
+        );
         let p = v.pixel_center(7, 9);
         let back = v.to_pixel(p);
         assert!((back[0] - 7.5).abs() < 1e-9 && (back[1] - 9.5).abs() < 1e-9);

@@ -190,7 +190,11 @@ fn refine(
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     let (mut g0, mut g1) = (fa - level, fb - level);
     let mut side = 0i8;
-    let mut best = if g0.abs() <= g1.abs() { (t0, g0) } else { (t1, g1) };
+    let mut best = if g0.abs() <= g1.abs() {
+        (t0, g0)
+    } else {
+        (t1, g1)
+    };
     for _ in 0..64 {
         if best.1 == 0.0 {
             break;

@@ -28,6 +28,6 @@ pub mod mesh;
 
 pub use colormap::{ColorBand, ColorMap};
 pub use frame::{detect_plane, PlaneFrame};
-pub use image::{render_map, IsolineStyle, Margins, MapStyle, MapView, RenderedMap};
+pub use image::{render_map, IsolineStyle, MapStyle, MapView, Margins, RenderedMap};
 pub use isolines::{isolines_linear, isolines_on_grid, Grid, Isoline};
 pub use mesh::{Evaluator, Interpolation, PlanarError, PlanarMesh};

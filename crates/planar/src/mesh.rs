@@ -18,8 +18,8 @@
 //! `None` there.
 
 use spade::{
-    Barycentric, DelaunayTriangulation, HasPosition, InsertionError, NaturalNeighbor, Point2,
-    FloatTriangulation as _, Triangulation as _,
+    Barycentric, DelaunayTriangulation, FloatTriangulation as _, HasPosition, InsertionError,
+    NaturalNeighbor, Point2, Triangulation as _,
 };
 
 /// How values are interpolated between samples.
@@ -142,9 +142,9 @@ impl PlanarMesh {
                 values: values.len(),
             });
         }
-        if let Some(index) = (0..points.len())
-            .find(|&i| !(points[i][0].is_finite() && points[i][1].is_finite() && values[i].is_finite()))
-        {
+        if let Some(index) = (0..points.len()).find(|&i| {
+            !(points[i][0].is_finite() && points[i][1].is_finite() && values[i].is_finite())
+        }) {
             let [s, t] = points[index];
             return Err(PlanarError::NonFinite {
                 index,
@@ -395,7 +395,10 @@ mod tests {
             Err(PlanarError::NonFinite { index: 1, .. })
         ));
         assert!(matches!(
-            PlanarMesh::new(&[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], &[0.0, f64::INFINITY, 0.0]),
+            PlanarMesh::new(
+                &[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
+                &[0.0, f64::INFINITY, 0.0]
+            ),
             Err(PlanarError::NonFinite { index: 1, .. })
         ));
         assert_eq!(

@@ -158,7 +158,11 @@ fn linear_isolines_are_watertight() {
     }
     // The circle of radius √0.5 lies inside the hull of points in [−1, 1]²: all loops close.
     assert!(line.segments.len() > 20);
-    assert!(ends.values().all(|&c| c == 2), "open ends: {:?}", ends.values().filter(|&&c| c != 2).count());
+    assert!(
+        ends.values().all(|&c| c == 2),
+        "open ends: {:?}",
+        ends.values().filter(|&&c| c != 2).count()
+    );
 }
 
 /// Natural-neighbour isolines traced on a grid lie on the level of the natural-neighbour
@@ -166,20 +170,36 @@ fn linear_isolines_are_watertight() {
 #[test]
 fn natural_isolines_lie_on_their_level() {
     let pts = random_points(5, 150, 1.0, [0.0, 0.0]);
-    let values: Vec<f64> = pts.iter().map(|p| (5.0 * p[0]).sin() * (3.0 * p[1]).cos()).collect();
+    let values: Vec<f64> = pts
+        .iter()
+        .map(|p| (5.0 * p[0]).sin() * (3.0 * p[1]).cos())
+        .collect();
     let mesh = PlanarMesh::new(&pts, &values).unwrap();
     let eval = mesh.evaluator(Interpolation::NaturalNeighbor);
-    let grid = Grid { origin: [0.0, 0.0], step: [1.0 / 80.0, 1.0 / 80.0], nx: 81, ny: 81 };
-    let field: Vec<Option<f64>> = (0..81 * 81).map(|k| eval.value(grid.node(k % 81, k / 81))).collect();
+    let grid = Grid {
+        origin: [0.0, 0.0],
+        step: [1.0 / 80.0, 1.0 / 80.0],
+        nx: 81,
+        ny: 81,
+    };
+    let field: Vec<Option<f64>> = (0..81 * 81)
+        .map(|k| eval.value(grid.node(k % 81, k / 81)))
+        .collect();
     let levels = [-0.5, -0.1, 0.0, 0.3, 0.6];
     let lines = isolines_on_grid(&grid, &field, &levels, &|p| eval.value(p));
     let mut worst = 0.0f64;
     let mut count = 0;
     for line in &lines {
-        assert!(!line.segments.is_empty(), "level {} drew nothing", line.level);
+        assert!(
+            !line.segments.is_empty(),
+            "level {} drew nothing",
+            line.level
+        );
         for seg in &line.segments {
             for p in seg {
-                let v = eval.value(*p).expect("isoline vertices are inside the hull");
+                let v = eval
+                    .value(*p)
+                    .expect("isoline vertices are inside the hull");
                 worst = worst.max((v - line.level).abs());
                 count += 1;
             }
@@ -197,7 +217,10 @@ fn natural_isolines_lie_on_their_level() {
 #[test]
 fn natural_neighbour_is_c1_away_from_the_data() {
     let pts = random_points(3, 60, 1.0, [0.0, 0.0]);
-    let values: Vec<f64> = pts.iter().map(|p| (3.0 * p[0]).sin() + p[0] * p[1]).collect();
+    let values: Vec<f64> = pts
+        .iter()
+        .map(|p| (3.0 * p[0]).sin() + p[0] * p[1])
+        .collect();
     let mesh = PlanarMesh::new(&pts, &values).unwrap();
     let nn = mesh.evaluator(Interpolation::NaturalNeighbor);
     let linear = mesh.evaluator(Interpolation::Linear);
@@ -226,7 +249,9 @@ fn natural_neighbour_is_c1_away_from_the_data() {
         let n = [-d[1] / len, d[0] / len];
         let q = [(pa[0] + pb[0]) / 2.0, (pa[1] + pb[1]) / 2.0];
         let h = 1e-3 * len;
-        let (Some(g1), Some(g2)) = (gap(&nn, q, n, h), gap(&nn, q, n, h / 10.0)) else { continue };
+        let (Some(g1), Some(g2)) = (gap(&nn, q, n, h), gap(&nn, q, n, h / 10.0)) else {
+            continue;
+        };
         edges += 1;
         // O(h): ten times smaller step, about ten times smaller gap (or at rounding level).
         if g2 <= g1 / 5.0 || g2 < 1e-6 {
@@ -237,26 +262,43 @@ fn natural_neighbour_is_c1_away_from_the_data() {
         }
     }
     assert!(edges > 50, "{edges} interior edges");
-    assert_eq!(nn_ratio_ok, edges, "natural neighbours: a derivative jump across an edge");
-    assert!(linear_kinks > edges / 2, "the test must see the linear interpolant's kinks ({linear_kinks} of {edges})");
+    assert_eq!(
+        nn_ratio_ok, edges,
+        "natural neighbours: a derivative jump across an edge"
+    );
+    assert!(
+        linear_kinks > edges / 2,
+        "the test must see the linear interpolant's kinks ({linear_kinks} of {edges})"
+    );
 
     // Central differences at random points away from the samples.
     let mut r = tetcloud_testkit::rng(9);
     let mut tested = 0;
     while tested < 200 {
         let q = [0.2 + 0.6 * r.gen::<f64>(), 0.2 + 0.6 * r.gen::<f64>()];
-        let nearest = p.iter().map(|s| ((s[0] - q[0]).powi(2) + (s[1] - q[1]).powi(2)).sqrt()).fold(f64::INFINITY, f64::min);
+        let nearest = p
+            .iter()
+            .map(|s| ((s[0] - q[0]).powi(2) + (s[1] - q[1]).powi(2)).sqrt())
+            .fold(f64::INFINITY, f64::min);
         if nearest < 0.02 {
             continue;
         }
         let grad = |h: f64| -> Option<[f64; 2]> {
             let f = |x: f64, y: f64| nn.value([q[0] + x, q[1] + y]);
-            Some([(f(h, 0.0)? - f(-h, 0.0)?) / (2.0 * h), (f(0.0, h)? - f(0.0, -h)?) / (2.0 * h)])
+            Some([
+                (f(h, 0.0)? - f(-h, 0.0)?) / (2.0 * h),
+                (f(0.0, h)? - f(0.0, -h)?) / (2.0 * h),
+            ])
         };
-        let (Some(a), Some(b)) = (grad(1e-4), grad(5e-5)) else { continue };
+        let (Some(a), Some(b)) = (grad(1e-4), grad(5e-5)) else {
+            continue;
+        };
         let diff = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
         let size = (a[0].powi(2) + a[1].powi(2)).sqrt();
-        assert!(diff <= 1e-3 * (1.0 + size), "central differences disagree at {q:?}: {a:?} vs {b:?}");
+        assert!(
+            diff <= 1e-3 * (1.0 + size),
+            "central differences disagree at {q:?}: {a:?} vs {b:?}"
+        );
         tested += 1;
     }
 }
@@ -271,13 +313,20 @@ fn tilted_coplanar_points_are_detected_and_projected() {
     // z = (x + 2y) / 4 with x, y multiples of 4: exactly representable.
     let pts: Vec<DVec3> = (0..300)
         .map(|_| {
-            let (x, y) = (4.0 * f64::from(r.gen_range(-50..50)), 4.0 * f64::from(r.gen_range(-50..50)));
+            let (x, y) = (
+                4.0 * f64::from(r.gen_range(-50..50)),
+                4.0 * f64::from(r.gen_range(-50..50)),
+            );
             DVec3::new(x, y, (x + 2.0 * y) / 4.0 + 1000.0)
         })
         .collect();
     let frame = detect_plane(&pts).expect("coplanar");
     let n = DVec3::new(1.0, 2.0, -4.0).normalize();
-    assert!((frame.normal.dot(n).abs() - 1.0).abs() < 1e-14, "normal {:?}", frame.normal);
+    assert!(
+        (frame.normal.dot(n).abs() - 1.0).abs() < 1e-14,
+        "normal {:?}",
+        frame.normal
+    );
     for pair in pts.windows(2) {
         let (a, b) = (frame.to_plane(pair[0]), frame.to_plane(pair[1]));
         let d2 = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();

@@ -112,11 +112,13 @@ impl<'m> Locator<'m> {
         let mut vertex_tet = vec![u32::MAX; n];
         for (t, tet) in mesh.tets.iter().enumerate() {
             for &v in tet {
-                let slot = vertex_tet.get_mut(v as usize).ok_or(ProbeError::BadVertex {
-                    tet: t,
-                    vertex: v,
-                    vertices: n,
-                })?;
+                let slot = vertex_tet
+                    .get_mut(v as usize)
+                    .ok_or(ProbeError::BadVertex {
+                        tet: t,
+                        vertex: v,
+                        vertices: n,
+                    })?;
                 if *slot == u32::MAX {
                     *slot = t as u32;
                 }
@@ -149,8 +151,7 @@ impl<'m> Locator<'m> {
             return Location::Outside;
         };
         let start = self.vertex_tet[nearest.data as usize];
-        self.walk(start, q)
-            .unwrap_or_else(|| self.scan(q))
+        self.walk(start, q).unwrap_or_else(|| self.scan(q))
     }
 
     /// The visibility walk from `start`; `None` if it did not end within the step limit.
@@ -196,8 +197,7 @@ impl<'m> Locator<'m> {
         (0..mesh.tets.len())
             .find(|&t| {
                 (0..4).all(|i| {
-                    let [a, b, c] =
-                        FACE_VERTICES[i].map(|s| mesh.points[mesh.tets[t][s] as usize]);
+                    let [a, b, c] = FACE_VERTICES[i].map(|s| mesh.points[mesh.tets[t][s] as usize]);
                     orient3d(a, b, c, q) != Orientation::Positive
                 })
             })
@@ -263,11 +263,7 @@ impl<'m> Probe<'m> {
     /// # Errors
     /// When the gradients cannot be estimated.
     pub fn with_vertex_gradients(mut self, estimator: Estimator) -> Result<Self, ProbeError> {
-        self.vertex_gradients = Some(vertex_gradients(
-            self.locator.mesh,
-            self.values,
-            estimator,
-        )?);
+        self.vertex_gradients = Some(vertex_gradients(self.locator.mesh, self.values, estimator)?);
         Ok(self)
     }
 
@@ -296,7 +292,10 @@ impl<'m> Probe<'m> {
         let f = ids.map(|v| self.values[v as usize]);
         let gradient = tet_gradient(p, f).unwrap_or(nan);
         let k = (0..4)
-            .min_by(|&i, &j| p[i].distance_squared(q).total_cmp(&p[j].distance_squared(q)))
+            .min_by(|&i, &j| {
+                p[i].distance_squared(q)
+                    .total_cmp(&p[j].distance_squared(q))
+            })
             .unwrap_or(0);
         let value = if p[k] == q {
             f[k]

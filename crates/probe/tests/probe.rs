@@ -72,7 +72,11 @@ fn points_on_vertices_edges_and_faces_are_found() {
         .map(|i| DVec3::new(f64::from(i % 4), f64::from((i / 4) % 4), f64::from(i / 16)))
         .collect();
     let mesh = tetcloud_delaunay::triangulate(pts).unwrap().mesh;
-    let f: Vec<f64> = mesh.points.iter().map(|p| 1.0 + p.x - 2.0 * p.y + 0.5 * p.z).collect();
+    let f: Vec<f64> = mesh
+        .points
+        .iter()
+        .map(|p| 1.0 + p.x - 2.0 * p.y + 0.5 * p.z)
+        .collect();
     let probe = Probe::new(&mesh, &f).unwrap();
     let exact = |q: DVec3| 1.0 + q.x - 2.0 * q.y + 0.5 * q.z;
     let mut queries: Vec<DVec3> = mesh.points.clone();
@@ -90,10 +94,19 @@ fn points_on_vertices_edges_and_faces_are_found() {
             panic!("{q} is in the closed hull but was reported outside");
         };
         assert!(contains(&mesh, tet, q));
-        assert!((s.value - exact(q)).abs() <= 1e-14, "{q}: {} vs {}", s.value, exact(q));
+        assert!(
+            (s.value - exact(q)).abs() <= 1e-14,
+            "{q}: {} vs {}",
+            s.value,
+            exact(q)
+        );
     }
     // Just outside each hull face.
-    for q in [DVec3::new(-1e-9, 1.0, 1.0), DVec3::new(1.0, 3.0 + 1e-9, 1.0), DVec3::new(1.0, 1.0, -1e-300)] {
+    for q in [
+        DVec3::new(-1e-9, 1.0, 1.0),
+        DVec3::new(1.0, 3.0 + 1e-9, 1.0),
+        DVec3::new(1.0, 1.0, -1e-300),
+    ] {
         assert_eq!(probe.sample(q).location, Location::Outside, "{q}");
     }
 }
@@ -111,7 +124,11 @@ fn vertex_gradients_are_interpolated_when_asked() {
     let s = probe.sample(DVec3::splat(0.5));
     // Least squares reproduces a linear field's gradient at every vertex.
     assert!((s.smooth_gradient.unwrap() - g).length() < 1e-9);
-    assert!(probe.sample(DVec3::splat(5.0)).smooth_gradient.unwrap().is_nan());
+    assert!(probe
+        .sample(DVec3::splat(5.0))
+        .smooth_gradient
+        .unwrap()
+        .is_nan());
 }
 
 #[test]
@@ -119,8 +136,17 @@ fn bad_meshes_are_refused() {
     use tetcloud_probe::ProbeError;
     let empty = TetMesh::default();
     assert_eq!(Probe::new(&empty, &[]).unwrap_err(), ProbeError::Empty);
-    let mesh = TetMesh::from_tets(vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z], vec![[0, 1, 2, 3]]);
-    assert!(matches!(Probe::new(&mesh, &[0.0]), Err(ProbeError::ValueCount { .. })));
+    let mesh = TetMesh::from_tets(
+        vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
+        vec![[0, 1, 2, 3]],
+    );
+    assert!(matches!(
+        Probe::new(&mesh, &[0.0]),
+        Err(ProbeError::ValueCount { .. })
+    ));
     let broken = TetMesh::from_tets(vec![DVec3::ZERO, DVec3::X, DVec3::Y], vec![[0, 1, 2, 7]]);
-    assert!(matches!(Probe::new(&broken, &[0.0; 3]), Err(ProbeError::BadVertex { vertex: 7, .. })));
+    assert!(matches!(
+        Probe::new(&broken, &[0.0; 3]),
+        Err(ProbeError::BadVertex { vertex: 7, .. })
+    ));
 }
