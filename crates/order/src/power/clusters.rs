@@ -90,8 +90,8 @@ impl Clusters {
         start.push(acc);
         let mut fill = start.clone();
         let mut members = vec![0u32; n];
-        for slot in 0..n {
-            let c = of_slot[slot] as usize;
+        for (slot, &c) in of_slot.iter().enumerate() {
+            let c = c as usize;
             members[fill[c] as usize] = slot as u32;
             fill[c] += 1;
         }
