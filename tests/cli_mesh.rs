@@ -96,14 +96,23 @@ fn bad_input_names_file_line_and_column_and_leaves_no_output() {
         "{err}"
     );
     assert!(!out_path.exists());
-    // Coplanar input: a typed error, not a panic.
+    // Coplanar input is planar data: triangulated in 2D, written only as .vtp triangles; a
+    // .vtu (tetrahedra) is refused with a typed error, not a panic, and no file.
     std::fs::write(&csv, "x,y,z,v\n0,0,0,1\n1,0,0,2\n0,1,0,3\n1,1,0,4\n").unwrap();
     let out = tetcloud()
         .args(["mesh", csv.to_str().unwrap()])
         .output()
         .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("planar data: 4 points -> 2 triangles"));
+    let out = tetcloud()
+        .args(["mesh", csv.to_str().unwrap(), "-o"])
+        .arg(&out_path)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("plane"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("write it to .vtp"));
+    assert!(!out_path.exists());
     // Unsupported output extension is refused before any work.
     let out = tetcloud()
         .args(["mesh", data("torus.csv").to_str().unwrap(), "-o", "x.stl"])

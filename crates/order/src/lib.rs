@@ -40,6 +40,9 @@
 //!   beyond MPVO's documented queue order.
 //! * Everything view-independent (circumspheres, adjacency checks, the boundary check) is done
 //!   once in [`PowerSort::new`] / [`Mpvo::new`].
+//! * Tets that share a circumsphere exactly (a lattice cube's) are found once as *clusters*,
+//!   sorted as one item and expanded per view in their own exact topological order, instead of
+//!   tying in the sort and being repaired (module `power::clusters`).
 //!
 //! # Performance
 //!
