@@ -9,6 +9,8 @@ mod contour_cmd;
 pub mod input;
 pub mod memory;
 mod mesh_cmd;
+pub mod planar_cmd;
+mod probe_cmd;
 pub mod progress;
 mod render_cmd;
 pub mod scene;
@@ -30,6 +32,10 @@ enum Command {
     Render(render_cmd::RenderArgs),
     /// Extract isosurfaces (marching tetrahedra) and write them (.ply, .vtp or .obj).
     Contour(contour_cmd::ContourArgs),
+    /// Draw planar data (no z column, or coplanar points) as a 2D map with isolines (PNG).
+    Planar(planar_cmd::PlanarArgs),
+    /// Interpolated value and gradient at query points (CSV; NaN outside the hull).
+    Probe(probe_cmd::ProbeArgs),
 }
 
 /// Runs the command line and maps errors to an exit code: 0 on success, 1 on any error
@@ -41,6 +47,8 @@ pub fn main() -> ExitCode {
         Command::Mesh(args) => mesh_cmd::run(&args),
         Command::Render(args) => render_cmd::run(&args),
         Command::Contour(args) => contour_cmd::run(&args),
+        Command::Planar(args) => planar_cmd::run(&args),
+        Command::Probe(args) => probe_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

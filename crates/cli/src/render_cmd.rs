@@ -143,6 +143,16 @@ fn run_in_pool(
 ) -> anyhow::Result<()> {
     let t = Instant::now();
     let cloud = load_points(&args.input)?;
+    // Points without z, or all in one plane: the planar path (a map with isolines).
+    if let Some(frame) = crate::planar_cmd::detect(&cloud) {
+        return crate::planar_cmd::render_detected(
+            &cloud,
+            &frame,
+            args.scene.as_deref(),
+            args.output.as_deref(),
+            args.exr.as_deref(),
+        );
+    }
     let load_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
