@@ -11,10 +11,14 @@
 //!   more than their rigorous rounding bounds, are provably right already (Edelsbrunner's
 //!   lemma); all others get the exact test. The result is exact whatever the rounding, ties
 //!   or slivers did.
-//! * [`Mpvo`], for any mesh of convex cells ([`CellMesh`]: tets from a file, hexahedra of a
-//!   grid): build the "in front of" graph across shared faces with exact plane tests and sort it
+//! * [`Mpvo`], for any mesh of convex cells ([`CellMesh`], geom's type shared with the renderer:
+//!   tets from a file, hexahedra of a grid): build the "in front of" graph across shared faces with exact plane tests and sort it
 //!   topologically with Knuth's queue (see [`mpvo`]); cycles are reported as [`Cycle`]s and
-//!   non-convex boundaries are detected ([`boundary`]).
+//!   non-convex boundaries are detected ([`boundary`]); with the extra "left the mesh here,
+//!   re-entered there" constraints of the rays to be drawn
+//!   ([`Mpvo::order_with_constraints`]) non-convex meshes are ordered correctly too.
+//! * [`lattice_order`], for the boxes of a rectilinear lattice: an exact sweep away from the
+//!   eye, `O(cells)` with no sort (see [`lattice`]).
 //!
 //! # The contract
 //!
@@ -72,8 +76,10 @@
 //!   non-degenerate fan triangle and counted in [`MpvoOrder::warped_faces`] when its triangles
 //!   disagree about the eye.
 //! * Non-convex boundaries, cavities and disconnected meshes are *detected*
-//!   ([`BoundaryReport`]) and refused by default ([`BoundaryPolicy`]); ordering them correctly
-//!   (MPVONC/XMPVO) is not implemented.
+//!   ([`BoundaryReport`]) and refused by [`Mpvo::order`] by default ([`BoundaryPolicy`]).
+//!   They are ordered correctly for a given set of rays with
+//!   [`Mpvo::order_with_constraints`] and the rays' gap constraints (XMPVO-style); this crate
+//!   does not cast rays itself.
 //! * [`PowerSort`] accepts any tet mesh; on a non-Delaunay one its keys may need much repair,
 //!   and a cyclic configuration is reported rather than ordered.
 
@@ -82,6 +88,7 @@ mod cells;
 mod check;
 mod cycle;
 mod key;
+pub mod lattice;
 pub mod mpvo;
 pub mod power;
 mod radix;
@@ -91,12 +98,13 @@ mod view;
 use tetcloud_geom::DVec3;
 
 pub use boundary::{boundary_report, BoundaryReport};
-pub use cells::{CellMesh, CellMeshBuilder, CellMeshError, NO_CELL};
 pub use check::{check_order, OrderCheckError};
 pub use cycle::Cycle;
+pub use lattice::lattice_order;
 pub use mpvo::{check_cell_order, BoundaryPolicy, Mpvo, MpvoOrder};
 pub use power::{OrderStats, PowerSort, VisibilityOrder};
 pub use radix::SortAlgorithm;
+pub use tetcloud_geom::cells::{CellMesh, CellMeshBuilder, CellMeshError, NO_CELL};
 pub use view::{SortDirection, View};
 
 /// Why a visibility order could not be produced.
@@ -163,6 +171,18 @@ pub enum OrderError {
     /// The face constraints for this view contain a cycle: no visibility order exists.
     #[error("no visibility order exists for this view: {0}")]
     Cycle(Cycle),
+    /// An extra constraint names a cell that does not exist.
+    #[error(
+        "the constraint {front} before {back} names a cell the mesh does not have ({cells} cells)"
+    )]
+    BadConstraint {
+        /// The cell to come first.
+        front: u32,
+        /// The cell to come second.
+        back: u32,
+        /// Number of cells.
+        cells: usize,
+    },
     /// MPVO was asked to order a mesh whose boundary is not convex.
     #[error("the mesh boundary is not convex ({0}), so adjacency alone cannot order it")]
     NonConvexBoundary(BoundaryReport),

@@ -23,9 +23,10 @@ use rayon::prelude::*;
 use tetcloud_geom::{DVec3, Orientation};
 
 use crate::boundary::{boundary_report, BoundaryReport};
-use crate::cells::NO_CELL;
+use crate::cells::face_side;
 use crate::cycle::find_cycle;
 use crate::spatial::morton_order;
+use crate::NO_CELL;
 use crate::{CellMesh, Cycle, OrderError, SortDirection, View};
 
 /// What to do with a mesh whose boundary is not convex.
@@ -60,6 +61,8 @@ pub struct Mpvo<'m> {
     /// queue loop's accesses to neighbours mostly hit the cache: internal id `k` is cell
     /// `order[k]`. The slots below use internal ids throughout.
     order: Vec<u32>,
+    /// The inverse of `order`: the internal id of each cell.
+    rank: Vec<u32>,
     /// Per internal cell, CSR like [`CellMesh::cell_faces`]: `(face, other internal cell |
     /// OWNER_BIT if this cell owns the face)`, so the sort never looks up `face_cells`.
     slots: Vec<(u32, u32)>,
@@ -114,6 +117,7 @@ impl<'m> Mpvo<'m> {
             boundary: boundary_report(mesh),
             policy: BoundaryPolicy::default(),
             order,
+            rank,
             slots,
             offsets,
         }
@@ -123,6 +127,29 @@ impl<'m> Mpvo<'m> {
     #[inline]
     fn slots(&self, c: usize) -> &[(u32, u32)] {
         &self.slots[self.offsets[c] as usize..self.offsets[c + 1] as usize]
+    }
+
+    /// Extra constraints as a CSR of successors by internal id (empty for none).
+    fn extra_successors(&self, extra: &[[u32; 2]]) -> (Vec<u32>, Vec<u32>) {
+        if extra.is_empty() {
+            return (Vec::new(), Vec::new());
+        }
+        let nc = self.mesh.num_cells();
+        let mut offsets = vec![0u32; nc + 1];
+        for &[a, _] in extra {
+            offsets[self.rank[a as usize] as usize + 1] += 1;
+        }
+        for c in 0..nc {
+            offsets[c + 1] += offsets[c];
+        }
+        let mut fill = offsets.clone();
+        let mut succ = vec![0u32; extra.len()];
+        for &[a, b] in extra {
+            let ra = self.rank[a as usize] as usize;
+            succ[fill[ra] as usize] = self.rank[b as usize];
+            fill[ra] += 1;
+        }
+        (offsets, succ)
     }
 
     /// Sets the policy for non-convex boundaries.
@@ -160,6 +187,50 @@ impl<'m> Mpvo<'m> {
         if self.policy == BoundaryPolicy::RequireConvex && !self.boundary.is_convex() {
             return Err(OrderError::NonConvexBoundary(self.boundary.clone()));
         }
+        self.order_unchecked(view, direction, &[])
+    }
+
+    /// [`Mpvo::order`] with extra constraints `[front, back]` (cell ids: `front` precedes
+    /// `back` front to back) between cells that need not share a face, whatever the boundary.
+    ///
+    /// This is how a non-convex mesh is ordered correctly (XMPVO-style, Silva, Mitchell &
+    /// Williams 1998): where a ray leaves the mesh through a boundary face and enters it again
+    /// farther on, the caller adds "the cell it left precedes the cell it entered" for the
+    /// rays it will draw (the renderer's `gap_constraints` does this for a camera's pixel
+    /// rays). Together with the face constraints, every such ray then meets its cells in order.
+    /// A cycle through extra constraints is reported like any other ([`OrderError::Cycle`]).
+    ///
+    /// # Errors
+    ///
+    /// [`OrderError::BadCell`] for a constraint naming a cell that does not exist, an invalid
+    /// view, or a cycle.
+    pub fn order_with_constraints(
+        &self,
+        view: &View,
+        direction: SortDirection,
+        extra: &[[u32; 2]],
+    ) -> Result<MpvoOrder, OrderError> {
+        view.validate()?;
+        let nc = self.mesh.num_cells();
+        if let Some(&[a, b]) = extra
+            .iter()
+            .find(|&&[a, b]| a as usize >= nc || b as usize >= nc)
+        {
+            return Err(OrderError::BadConstraint {
+                front: a,
+                back: b,
+                cells: nc,
+            });
+        }
+        self.order_unchecked(view, direction, extra)
+    }
+
+    fn order_unchecked(
+        &self,
+        view: &View,
+        direction: SortDirection,
+        extra: &[[u32; 2]],
+    ) -> Result<MpvoOrder, OrderError> {
         let mesh = self.mesh;
         let nf = mesh.num_faces();
         let nc = mesh.num_cells();
@@ -174,7 +245,7 @@ impl<'m> Mpvo<'m> {
                     if mesh.face_cells(f)[1] == NO_CELL {
                         continue;
                     }
-                    let (side, w) = mesh.face_side(f, view);
+                    let (side, w) = face_side(mesh, f, view);
                     warped += usize::from(w);
                     *d = match side {
                         Orientation::Negative => OWNER_FIRST,
@@ -237,6 +308,11 @@ impl<'m> Mpvo<'m> {
                 }
             });
         }
+        // Extra constraints, in internal ids: a CSR of successors, counted in the in-degrees.
+        let (extra_offsets, extra_succ) = self.extra_successors(extra);
+        for &b in &extra_succ {
+            indegree[b as usize] += 1;
+        }
         let mut queue: Vec<u32> = Vec::with_capacity(nc);
         queue.extend((0..nc as u32).filter(|&c| indegree[c as usize] == 0));
         let mut head = 0;
@@ -253,15 +329,35 @@ impl<'m> Mpvo<'m> {
                     }
                 }
             }
+            if !extra_succ.is_empty() {
+                let range = extra_offsets[c] as usize..extra_offsets[c + 1] as usize;
+                for &b in &extra_succ[range] {
+                    let d = &mut indegree[b as usize];
+                    *d -= 1;
+                    if *d == 0 {
+                        queue.push(b);
+                    }
+                }
+            }
         }
         if queue.len() < nc {
             let remaining: Vec<usize> = (0..nc).filter(|&c| indegree[c] > 0).collect();
+            // Predecessors through extra constraints, by internal id.
+            let mut extra_pred: Vec<Vec<u32>> = vec![Vec::new(); nc];
+            for &[a, b] in extra {
+                extra_pred[self.rank[b as usize] as usize].push(self.rank[a as usize]);
+            }
             let cycle = find_cycle(&remaining, |c, push| {
                 for &s in self.slots(c) {
                     if let (front, Some(false)) = relation(s) {
                         if indegree[front as usize] > 0 {
                             push(front as usize);
                         }
+                    }
+                }
+                for &front in &extra_pred[c] {
+                    if indegree[front as usize] > 0 {
+                        push(front as usize);
                     }
                 }
             });
@@ -298,7 +394,7 @@ pub fn check_cell_order(
         if nb == NO_CELL {
             return Ok(());
         }
-        let (front, back) = match mesh.face_side(f, view).0 {
+        let (front, back) = match face_side(mesh, f, view).0 {
             Orientation::Negative => (o, nb),
             Orientation::Positive => (nb, o),
             Orientation::Zero => return Ok(()),

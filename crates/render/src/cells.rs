@@ -1,18 +1,21 @@
 //! The cells the renderer draws: any mesh of convex polyhedra with planar faces.
 //!
-//! [`ConvexCells`] describes a mesh by vertex positions, the vertex ids of each cell, the
-//! cell's faces as lists of local vertex slots (counter-clockwise seen from outside) and the
-//! scalar field inside the cell ([`CellField`]). Tetrahedra ([`TetMesh`]) carry the unique
-//! linear interpolant (paper §4); axis-aligned boxes ([`BoxLattice`], the paper's 4096-cube
-//! test) carry the trilinear interpolant, evaluated exactly at a ray's entry and exit points
-//! and taken as linear in between, as the paper does for general polyhedra.
+//! The meshes themselves are geom's: [`TetMesh`] and the convex-cell mesh [`CellMesh`]
+//! (tetrahedra, or the boxes of a rectilinear lattice), the same type the order crate sorts.
+//! [`ConvexCells`] is how the renderer reads them: vertex positions, the vertex ids of each
+//! cell, the cell's faces as lists of local vertex slots (counter-clockwise seen from outside)
+//! and the scalar field inside the cell ([`CellField`]). Tetrahedra carry the unique linear
+//! interpolant (paper §4); axis-aligned boxes (the paper's 4096-cube test, NRRD and VTK
+//! lattices) carry the trilinear interpolant, evaluated exactly at a ray's entry and exit
+//! points and taken as linear in between, as the paper does for general polyhedra.
 //!
 //! [`face_plane`] turns a face into the outward plane the rasterizer uses. It is computed
 //! from the face's vertices in a *canonical* order (starting at the smallest vertex id), so the
 //! two cells sharing a face get bit-for-bit opposite planes: that is what makes shared faces
 //! seamless (see [`crate::raster`]).
 
-use tetcloud_geom::{mesh::FACE_VERTICES, simplex::plane_through, DVec3, TetMesh};
+use tetcloud_geom::cells::CellShapes;
+use tetcloud_geom::{simplex::plane_through, CellMesh, DVec3, TetMesh};
 
 use tetcloud_geom::simplex::{polygon_normal, tet_gradient};
 
@@ -28,8 +31,8 @@ pub enum CellField {
         /// `∇f`.
         gradient: DVec3,
     },
-    /// Trilinear on the box `[lo, hi]`, corner values in VTK hexahedron order (see
-    /// [`BoxLattice`]).
+    /// Trilinear on the box `[lo, hi]`, corner values in VTK hexahedron order (corner 0 at
+    /// `lo`, corner 6 at `hi`; see `tetcloud_geom::cells::LatticeCells`).
     Trilinear {
         /// Minimum corner.
         lo: DVec3,
@@ -81,15 +84,14 @@ pub trait ConvexCells: Sync {
     fn split_tets(&self, _cell: usize) -> Option<[[u32; 4]; 5]> {
         None
     }
+    /// Whether the mesh can be drawn at all; the reason if not (checked once per frame).
+    fn drawable(&self) -> Result<(), &'static str> {
+        Ok(())
+    }
 }
 
 /// Tetrahedron faces as slices (geom's `FACE_VERTICES`, outward for positive tets).
-pub(crate) const TET_FACES: &[&[usize]] = &[
-    &FACE_VERTICES[0],
-    &FACE_VERTICES[1],
-    &FACE_VERTICES[2],
-    &FACE_VERTICES[3],
-];
+pub(crate) use tetcloud_geom::cells::TET_FACES;
 
 impl ConvexCells for TetMesh {
     fn num_cells(&self) -> usize {
@@ -116,133 +118,55 @@ impl ConvexCells for TetMesh {
     }
 }
 
-/// Faces of a VTK hexahedron (`0..4` the bottom quad counter-clockwise seen from above,
-/// `4..8` the top quad above them), outward.
-const HEX_FACES: &[&[usize]] = &[
-    &[0, 3, 2, 1],
-    &[4, 5, 6, 7],
-    &[0, 1, 5, 4],
-    &[1, 2, 6, 5],
-    &[2, 3, 7, 6],
-    &[3, 0, 4, 7],
-];
-
-/// A rectilinear lattice of axis-aligned boxes (hexahedral cells).
-///
-/// Vertex `(i, j, k)` has id `(i·ny + j)·nz + k` (x slowest, as in row-major `x, y, z` loops)
-/// and position `(xs[i], ys[j], zs[k])`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct BoxLattice {
-    dims: [usize; 3],
-    points: Vec<DVec3>,
-    cells: Vec<[u32; 8]>,
-}
-
-impl BoxLattice {
-    /// Builds the lattice on strictly increasing coordinate lists (at least 2 each);
-    /// `None` otherwise.
-    ///
-    /// ```
-    /// use tetcloud_render::{BoxLattice, ConvexCells};
-    /// let l = BoxLattice::new(&[0.0, 1.0, 2.0], &[0.0, 1.0], &[0.0, 1.0]).unwrap();
-    /// assert_eq!(l.num_cells(), 2);
-    /// assert_eq!(l.points().len(), 12);
-    /// ```
-    #[must_use]
-    pub fn new(xs: &[f64], ys: &[f64], zs: &[f64]) -> Option<Self> {
-        let ok = |c: &[f64]| {
-            c.len() >= 2 && c.windows(2).all(|w| w[0] < w[1]) && c.iter().all(|x| x.is_finite())
-        };
-        if !(ok(xs) && ok(ys) && ok(zs)) {
-            return None;
-        }
-        let dims = [xs.len(), ys.len(), zs.len()];
-        let id = |i: usize, j: usize, k: usize| ((i * dims[1] + j) * dims[2] + k) as u32;
-        let mut points = Vec::with_capacity(dims[0] * dims[1] * dims[2]);
-        for &x in xs {
-            for &y in ys {
-                for &z in zs {
-                    points.push(DVec3::new(x, y, z));
-                }
-            }
-        }
-        let mut cells = Vec::new();
-        for i in 0..dims[0] - 1 {
-            for j in 0..dims[1] - 1 {
-                for k in 0..dims[2] - 1 {
-                    cells.push([
-                        id(i, j, k),
-                        id(i + 1, j, k),
-                        id(i + 1, j + 1, k),
-                        id(i, j + 1, k),
-                        id(i, j, k + 1),
-                        id(i + 1, j, k + 1),
-                        id(i + 1, j + 1, k + 1),
-                        id(i, j + 1, k + 1),
-                    ]);
-                }
-            }
-        }
-        Some(Self {
-            dims,
-            points,
-            cells,
-        })
-    }
-
-    /// Number of vertices along x, y, z.
-    #[must_use]
-    pub fn dims(&self) -> [usize; 3] {
-        self.dims
-    }
-
-    /// Vertex ids of each box, VTK hexahedron order.
-    #[must_use]
-    pub fn cells(&self) -> &[[u32; 8]] {
-        &self.cells
-    }
-
-    /// The cell index of box `(i, j, k)`.
-    #[must_use]
-    pub fn cell_index(&self, i: usize, j: usize, k: usize) -> usize {
-        (i * (self.dims[1] - 1) + j) * (self.dims[2] - 1) + k
-    }
-}
-
-impl ConvexCells for BoxLattice {
+impl ConvexCells for CellMesh {
     fn num_cells(&self) -> usize {
-        self.cells.len()
+        CellMesh::num_cells(self)
     }
     fn points(&self) -> &[DVec3] {
-        &self.points
+        CellMesh::points(self)
     }
     fn cell_vertices(&self, cell: usize) -> &[u32] {
-        &self.cells[cell]
+        CellMesh::cell_vertices(self, cell)
     }
-    fn cell_faces(&self, _cell: usize) -> &'static [&'static [usize]] {
-        HEX_FACES
+    fn cell_faces(&self, cell: usize) -> &'static [&'static [usize]] {
+        self.cell_local_faces(cell)
     }
     fn split_tets(&self, cell: usize) -> Option<[[u32; 4]; 5]> {
-        let corners = *self.cells.get(cell)?;
-        // Corner 0 is vertex (i, j, k); its parity decides the split.
-        let v = corners[0] as usize;
-        let (i, j, k) = (
-            v / (self.dims[1] * self.dims[2]),
-            (v / self.dims[2]) % self.dims[1],
-            v % self.dims[2],
-        );
-        Some(crate::layers::five_tets(
-            &self.points,
-            corners,
-            (i + j + k) % 2 == 0,
-        ))
+        Some(self.lattice_cells()?.five_tets(cell))
     }
     fn cell_field(&self, cell: usize, values: &[f64]) -> CellField {
-        let c = self.cells[cell];
-        CellField::Trilinear {
-            lo: self.points[c[0] as usize],
-            hi: self.points[c[6] as usize],
-            values: c.map(|v| values[v as usize]),
+        let v = CellMesh::cell_vertices(self, cell);
+        let p = |s: usize| CellMesh::points(self)[v[s] as usize];
+        match v.len() {
+            4 => {
+                let ids = [v[0], v[1], v[2], v[3]];
+                let f = ids.map(|i| values[i as usize]);
+                CellField::Linear {
+                    origin: p(0),
+                    value: f[0],
+                    gradient: tet_gradient([p(0), p(1), p(2), p(3)], f).unwrap_or(DVec3::ZERO),
+                }
+            }
+            8 => CellField::Trilinear {
+                lo: p(0),
+                hi: p(6),
+                values: std::array::from_fn(|s| values[v[s] as usize]),
+            },
+            // A mesh known by its faces only: rejected by `drawable` before any drawing.
+            _ => CellField::Linear {
+                origin: DVec3::ZERO,
+                value: 0.0,
+                gradient: DVec3::ZERO,
+            },
+        }
+    }
+    fn drawable(&self) -> Result<(), &'static str> {
+        match self.shapes() {
+            CellShapes::FacesOnly => Err(
+                "the mesh's cells are known by their faces only (split a curvilinear grid into \
+                 tetrahedra to draw it)",
+            ),
+            CellShapes::Tetrahedra(_) | CellShapes::Lattice(_) => Ok(()),
         }
     }
 }
@@ -328,21 +252,31 @@ mod tests {
 
     #[test]
     fn box_faces_point_outward_and_field_is_trilinear() {
-        let l = BoxLattice::new(&[0.0, 2.0], &[0.0, 1.0], &[0.0, 3.0]).unwrap();
-        let verts = l.cell_vertices(0);
+        // Axis y decreasing: corner 0 is still the box's minimum corner.
+        let l = CellMesh::lattice([vec![0.0, 2.0], vec![1.0, 0.0], vec![0.0, 3.0]]).unwrap();
+        let verts = ConvexCells::cell_vertices(&l, 0);
         let centre = DVec3::new(1.0, 0.5, 1.5);
-        for f in l.cell_faces(0) {
+        for f in ConvexCells::cell_faces(&l, 0) {
             let ids: Vec<u32> = f.iter().map(|&s| verts[s]).collect();
-            let p = face_plane(l.points(), &ids);
+            let p = face_plane(ConvexCells::points(&l), &ids);
             assert!(p.normal.dot(centre) < p.offset);
         }
-        let values: Vec<f64> = l
-            .points()
+        let values: Vec<f64> = ConvexCells::points(&l)
             .iter()
             .map(|p| p.x + 2.0 * p.y - p.z + 0.5 * p.x * p.y)
             .collect();
         let fld = l.cell_field(0, &values);
         let x = DVec3::new(0.3, 0.7, 2.0);
         assert!((fld.eval(x) - (x.x + 2.0 * x.y - x.z + 0.5 * x.x * x.y)).abs() < 1e-14);
+        assert!(l.drawable().is_ok());
+    }
+
+    #[test]
+    fn meshes_known_by_faces_only_are_not_drawable() {
+        let pts: Vec<DVec3> = (0..8)
+            .map(|n| DVec3::new((n % 2) as f64, ((n / 2) % 2) as f64, (n / 4) as f64))
+            .collect();
+        let grid = CellMesh::hex_grid([2, 2, 2], pts).unwrap();
+        assert!(grid.drawable().is_err());
     }
 }

@@ -142,6 +142,9 @@ pub enum RenderError {
     /// A tile size of zero.
     #[error("tile size must be positive")]
     ZeroTile,
+    /// The mesh cannot be drawn (`ConvexCells::drawable` says why).
+    #[error("the mesh cannot be drawn: {0}")]
+    NotDrawable(&'static str),
     /// The gradient array does not match the points.
     #[error("{gradients} vertex gradients given for {points} points")]
     GradientCount {
@@ -478,6 +481,7 @@ fn validate<M: ConvexCells + ?Sized>(
     if options.tile_size == 0 {
         return Err(RenderError::ZeroTile);
     }
+    mesh.drawable().map_err(RenderError::NotDrawable)?;
     if values.len() != points.len() {
         return Err(RenderError::ValueCount {
             values: values.len(),

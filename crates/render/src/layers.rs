@@ -41,7 +41,7 @@
 use tetcloud_geom::{
     mesh::FACE_VERTICES,
     orient3d, orient3d_direction,
-    simplex::{signed_volume, tet_gradient, triangle_gradient, vector_interpolant},
+    simplex::{tet_gradient, triangle_gradient, vector_interpolant},
     DMat3, DVec3, Orientation,
 };
 
@@ -250,38 +250,6 @@ fn split_order(points: &[DVec3], tets: &[[u32; 4]; 5], view: &View) -> [usize; 5
     order[nf] = 0;
     order[nf + 1..].copy_from_slice(&back[..nb]);
     order
-}
-
-/// The odd/even split of box `corners` (VTK hexahedron order) into five positive
-/// tetrahedra, the central one first; `even0` says whether corner 0 has an even lattice index
-/// sum. Each box face is cut along the diagonal joining its two even corners, so neighbouring
-/// boxes agree.
-#[must_use]
-pub(crate) fn five_tets(points: &[DVec3], corners: [u32; 8], even0: bool) -> [[u32; 4]; 5] {
-    // Corner offsets in VTK order: 0 (000), 1 (100), 2 (110), 3 (010), 4 (001), 5 (101),
-    // 6 (111), 7 (011). The even corners of a box whose corner 0 is even are 0, 2, 5, 7.
-    const EVEN: [[usize; 4]; 5] = [
-        [0, 2, 5, 7],
-        [1, 0, 2, 5],
-        [3, 0, 2, 7],
-        [4, 0, 5, 7],
-        [6, 2, 5, 7],
-    ];
-    const ODD: [[usize; 4]; 5] = [
-        [1, 3, 4, 6],
-        [0, 1, 3, 4],
-        [2, 1, 3, 6],
-        [5, 1, 4, 6],
-        [7, 3, 4, 6],
-    ];
-    let pattern = if even0 { EVEN } else { ODD };
-    pattern.map(|slots| {
-        let mut t = slots.map(|s| corners[s]);
-        if signed_volume(t.map(|v| points[v as usize])) < 0.0 {
-            t.swap(2, 3);
-        }
-        t
-    })
 }
 
 /// A special cell prepared for its pixels.

@@ -13,9 +13,10 @@
 //! 6. [`composite`]: front-to-back with early termination, or back-to-front (§2).
 //! 7. [`output`]: EXR (linear, premultiplied) and PNG (sRGB over a background).
 //!
-//! [`frame`] ties them together: [`render`] takes cells ([`ConvexCells`]: tetrahedra or
-//! boxes), vertex values, a front-to-back visibility order (however it was computed), a
-//! [`Camera`] and a [`TransferFunction`], and renders screen tiles in parallel.
+//! [`frame`] ties them together: [`render`] takes cells ([`ConvexCells`]: geom's `TetMesh`, or
+//! its `CellMesh` of tetrahedra or lattice boxes), vertex values, a front-to-back visibility
+//! order (however it was computed), a [`Camera`] and a [`TransferFunction`], and renders
+//! screen tiles in parallel.
 //!
 //! # Modes
 //!
@@ -97,7 +98,7 @@ pub mod surfaces;
 pub mod transfer;
 
 pub use camera::{Camera, CameraError, Projection, Ray};
-pub use cells::{BoxLattice, CellField, ConvexCells};
+pub use cells::{CellField, ConvexCells};
 pub use composite::Compositing;
 pub use frame::{
     render, render_appearance, render_with_progress, Appearance, Progress, RenderError,

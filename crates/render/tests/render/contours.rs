@@ -370,12 +370,13 @@ fn surfaces_match_the_independent_marcher() {
 fn split_boxes_match_the_five_tet_lattice_and_are_watertight() {
     use crate::support::box_order;
     use tetcloud_geom::lattice::five_tet_lattice;
-    use tetcloud_render::{BoxLattice, ConvexCells};
     let n = 9;
     let coords: Vec<f64> = (0..n)
         .map(|i| -1.0 + 2.0 * i as f64 / (n - 1) as f64)
         .collect();
-    let lattice = BoxLattice::new(&coords, &coords, &coords).unwrap();
+    let lattice =
+        tetcloud_geom::CellMesh::lattice([coords.clone(), coords.clone(), coords.clone()]).unwrap();
+    let cells = lattice.lattice_cells().unwrap();
     let tets = five_tet_lattice(
         [n - 1; 3],
         DVec3::splat(2.0 / (n - 1) as f64),
@@ -408,12 +409,9 @@ fn split_boxes_match_the_five_tet_lattice_and_are_watertight() {
             Some(_) => Viewpoint::Eye(cam.eye),
             None => Viewpoint::Direction(cam.target - cam.eye),
         };
-        let lorder = box_order(
-            lattice.dims(),
-            [&coords, &coords, &coords],
-            vp,
-            |i, j, k| lattice.cell_index(i, j, k),
-        );
+        let lorder = box_order(cells.dims(), [&coords, &coords, &coords], vp, |i, j, k| {
+            cells.cell_index([i, j, k])
+        });
         let look = Appearance {
             transfer: &tf,
             surfaces: &surfaces,

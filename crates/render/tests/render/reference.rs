@@ -2,9 +2,7 @@
 //! location by barycentrics, fine midpoint steps, its own camera code), to 2e-3 per channel.
 
 use tetcloud_geom::{DVec3, TetMesh};
-use tetcloud_render::{
-    render, Band, BoxLattice, ColorMode, ConvexCells, Image, RenderOptions, TransferFunction,
-};
+use tetcloud_render::{render, Band, ColorMode, Image, RenderOptions, TransferFunction};
 
 use crate::support::{
     box_order, kuhn_mesh, march, tet_order, Field, RefCamera, TetLocator, Viewpoint,
@@ -160,7 +158,8 @@ impl Field for LinearInBox {
 #[test]
 fn box_lattice_matches_marcher() {
     let g: Vec<f64> = (0..=4).map(|i| -1.0 + 0.5 * f64::from(i)).collect();
-    let lat = BoxLattice::new(&g, &g, &g).unwrap();
+    let lat = tetcloud_geom::CellMesh::lattice([g.clone(), g.clone(), g.clone()]).unwrap();
+    let cells = lat.lattice_cells().unwrap();
     let values: Vec<f64> = lat
         .points()
         .iter()
@@ -175,8 +174,8 @@ fn box_lattice_matches_marcher() {
             Some(_) => Viewpoint::Eye(c.eye),
             None => Viewpoint::Direction(c.target - c.eye),
         };
-        let order = box_order(lat.dims(), [&g, &g, &g], vp, |i, j, k| {
-            lat.cell_index(i, j, k)
+        let order = box_order(cells.dims(), [&g, &g, &g], vp, |i, j, k| {
+            cells.cell_index([i, j, k])
         });
         let img = render(
             &lat,
