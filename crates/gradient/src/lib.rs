@@ -75,6 +75,13 @@
 //! `δf` moves a tet gradient by `δf / altitude`, so values computed with cancellation (e.g.
 //! `c·p + d` with `|c·p| ≫ |f|`) on slivers can exceed that for the averages.
 //!
+//! # On lattices
+//!
+//! [`lattice_gradients`] estimates vertex gradients on a rectilinear lattice by finite
+//! differences, as the paper does for rectangular lattices (§6): three-point central
+//! differences inside (second order, also on uneven spacing), one-sided at the border. See
+//! the `lattice` module.
+//!
 //! # Normals
 //!
 //! A shading normal is the normalized *negative* gradient ([`normal_from_gradient`]): it points
@@ -102,6 +109,9 @@
 
 use rayon::prelude::*;
 use tetcloud_geom::{DVec3, TetMesh};
+
+mod lattice;
+pub use lattice::lattice_gradients;
 
 /// Chunks of tetrahedra accumulated separately (fixed, so results do not depend on the
 /// number of threads).
@@ -150,6 +160,14 @@ pub enum GradientError {
         vertex: u32,
         /// Number of vertices.
         num_vertices: usize,
+    },
+    /// A lattice axis whose coordinates are not finite and strictly monotone.
+    #[error("lattice axis {axis}: coordinate {index} is not finite or breaks strict monotony")]
+    BadAxis {
+        /// The axis (0 = x).
+        axis: usize,
+        /// The first offending coordinate.
+        index: usize,
     },
     /// A tetrahedron names a vertex that does not exist.
     #[error("tetrahedron {tet} names vertex {vertex}, but the mesh has {num_vertices} vertices")]
