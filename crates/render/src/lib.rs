@@ -13,6 +13,9 @@
 //! 6. [`composite`]: front-to-back with early termination, or back-to-front (§2).
 //! 7. [`output`]: EXR (linear, premultiplied) and PNG (sRGB over a background).
 //!
+//! [`gaps`] casts a camera's pixel rays against a non-convex mesh's boundary, for the extra
+//! constraints that order such a mesh correctly (the order crate does not cast rays).
+//!
 //! [`frame`] ties them together: [`render`] takes cells ([`ConvexCells`]: geom's `TetMesh`, or
 //! its `CellMesh` of tetrahedra or lattice boxes), vertex values, a front-to-back visibility
 //! order (however it was computed), a [`Camera`] and a [`TransferFunction`], and renders
@@ -86,6 +89,7 @@ pub mod composite;
 mod crossings;
 pub mod fast;
 pub mod frame;
+pub mod gaps;
 pub mod integrate;
 mod layers;
 pub mod output;
@@ -104,6 +108,7 @@ pub use frame::{
     render, render_appearance, render_with_progress, Appearance, Progress, RenderError,
     RenderOptions, RenderStats, Rendered,
 };
+pub use gaps::{gap_constraints, GapConstraints};
 pub use integrate::{integrate_band, integrate_segment, Segment};
 pub use output::{Background, Image, OutputError};
 pub use surfaces::{ClipPlane, Contour, Light, SurfaceError, Surfaces, Transparency};

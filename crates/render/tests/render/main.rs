@@ -8,6 +8,7 @@ mod support;
 mod compositing;
 mod contours;
 mod fast;
+mod gaps;
 mod images;
 mod reference;
 mod seams;
