@@ -57,13 +57,13 @@ fn gap_constraints_make_non_convex_meshes_exact() {
     )
     .unwrap();
     let centroid = |t: usize| full.tet_points(t).iter().copied().sum::<DVec3>() * 0.25;
-    let shapes: [(&str, Box<dyn Fn(DVec3) -> bool>); 3] = [
+    let shapes: [(&str, fn(DVec3) -> bool); 3] = [
         // A slot from the top through the whole y extent: two pillars on a base.
-        ("slot", Box::new(|c: DVec3| c.x.abs() < 0.34 && c.z > -0.34)),
+        ("slot", |c| c.x.abs() < 0.34 && c.z > -0.34),
         // A closed cavity in the middle.
-        ("cavity", Box::new(|c: DVec3| c.abs().max_element() < 0.34)),
+        ("cavity", |c| c.abs().max_element() < 0.34),
         // Two separate blocks.
-        ("pieces", Box::new(|c: DVec3| c.x.abs() < 0.34)),
+        ("pieces", |c| c.x.abs() < 0.34),
     ];
     let mut r = rng(17);
     let mut wrong_without = 0;
