@@ -29,6 +29,9 @@ fn difference(a: &Image, b: &Image) -> f64 {
     worst
 }
 
+/// A name and which cell centroids are removed.
+type Removed = (&'static str, fn(DVec3) -> bool);
+
 fn view_of(cam: &RefCamera) -> (View, Viewpoint) {
     match cam.fov_y {
         Some(_) => (View::Perspective { eye: cam.eye }, Viewpoint::Eye(cam.eye)),
@@ -57,7 +60,7 @@ fn gap_constraints_make_non_convex_meshes_exact() {
     )
     .unwrap();
     let centroid = |t: usize| full.tet_points(t).iter().copied().sum::<DVec3>() * 0.25;
-    let shapes: [(&str, fn(DVec3) -> bool); 3] = [
+    let shapes: [Removed; 3] = [
         // A slot from the top through the whole y extent: two pillars on a base.
         ("slot", |c| c.x.abs() < 0.34 && c.z > -0.34),
         // A closed cavity in the middle.
