@@ -14,8 +14,10 @@
 //! * [`write_vtp`]: a triangle surface as VTK XML `PolyData` (`.vtp`) in the same layout, with
 //!   `Normals` and one scalar as point data ([`crate::surface`] has the other surface formats).
 //! * [`write_mesh`] picks the format from the extension ([`MeshFormat::from_path`]).
+//! * [`write_vtu_cells`]: the same `.vtu` layout for tetrahedra or hexahedra with several
+//!   point-data arrays (`tetcloud mesh` writes the value and its gradient).
 //!
-//! Every cell is `VTK_TETRA` (type 10) with the mesh's vertex order. [`TetMesh`] keeps its
+//! Apart from [`write_vtu_cells`], every cell is `VTK_TETRA` (type 10) with the mesh's vertex order. [`TetMesh`] keeps its
 //! tetrahedra positively oriented, `(b − a) × (c − a) · (d − a) > 0`, which is VTK's
 //! convention, so no reordering is needed. The adjacency (`neighbors`) is not written.
 //!
@@ -39,6 +41,7 @@
 //! [`read_vtp`] reads back what [`write_vtp`] writes (for round trips; not a general
 //! poly data reader).
 
+mod cells_writer;
 mod cursor;
 mod legacy;
 pub mod legacy_reader;
@@ -53,6 +56,7 @@ use std::path::{Path, PathBuf};
 use tetcloud_geom::{DVec3, TetMesh};
 
 pub use crate::error::ReadError;
+pub use cells_writer::{write_vtu_cells, PointArray, VtuCells};
 pub use legacy::write_legacy_vtk;
 pub use polydata::{read_vtp, write_vtp, VtkPolyData};
 pub use xml::write_vtu;
@@ -144,6 +148,37 @@ pub enum WriteError {
         vertex: u32,
         /// Number of mesh points.
         points: usize,
+    },
+    /// A cell refers to a vertex that does not exist.
+    #[error(
+        "cannot write {}: cell {cell} refers to vertex {vertex}, but the mesh has only \
+         {points} points.",
+        path.display()
+    )]
+    BadCellVertex {
+        /// The path.
+        path: PathBuf,
+        /// Index of the cell.
+        cell: usize,
+        /// The out-of-range vertex id.
+        vertex: u32,
+        /// Number of mesh points.
+        points: usize,
+    },
+    /// A point-data array does not have its number of components per point.
+    #[error(
+        "cannot write {}: the array {name:?} has {got} numbers; {expected} were expected.",
+        path.display()
+    )]
+    ArrayLength {
+        /// The path.
+        path: PathBuf,
+        /// The array's name.
+        name: String,
+        /// Numbers expected (points × components).
+        expected: usize,
+        /// Numbers given.
+        got: usize,
     },
     /// A coordinate or value is NaN or infinite.
     #[error(
