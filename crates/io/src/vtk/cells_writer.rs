@@ -179,7 +179,7 @@ pub fn write_vtu_cells(
         writeln!(w, "  <AppendedData encoding=\"raw\">")?;
         w.write_all(b"   _")?;
         let mut buf: Vec<u8> = Vec::with_capacity(1 << 16);
-        let mut flush = |w: &mut dyn Write, buf: &mut Vec<u8>, force: bool| {
+        let flush = |w: &mut dyn Write, buf: &mut Vec<u8>, force: bool| {
             if force || buf.len() >= 1 << 16 {
                 w.write_all(buf)?;
                 buf.clear();
