@@ -67,6 +67,7 @@ fn mesh_of_the_lattice_is_valid() {
             "mesh",
             data("torus_lattice.csv").to_str().unwrap(),
             "--validate",
+            "--delaunay",
         ])
         .output()
         .unwrap();

@@ -74,7 +74,15 @@ fn render_writes_png_and_exr_and_fast_mode_is_close() {
     );
     let input = root("data/torus_lattice.csv");
     let scene = root("examples/fig1a_torus.toml");
-    let args = ["render", s(&input), "--scene", s(&scene), "--timings"];
+    // Tetrahedra (the fast mode's cells), not the lattice's boxes.
+    let args = [
+        "render",
+        s(&input),
+        "--scene",
+        s(&scene),
+        "--timings",
+        "--delaunay",
+    ];
     let out = run_ok(
         tetcloud()
             .args(args)
@@ -456,8 +464,9 @@ fn huge_image_is_refused_before_the_work() {
 fn help_says_what_the_command_reads() {
     let out = run_ok(tetcloud().args(["render", "--help"]));
     let help = String::from_utf8_lossy(&out.stdout);
-    assert!(help.contains("point cloud (CSV)"), "{help}");
-    assert!(!help.contains("mesh"), "{help}");
+    for format in ["CSV", "NRRD", "legacy VTK", ".vtu", "--delaunay"] {
+        assert!(help.contains(format), "{format} not in {help}");
+    }
     assert!(
         help.contains("--samples") && help.contains("at least 1"),
         "{help}"

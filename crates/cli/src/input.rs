@@ -11,7 +11,9 @@ use tetcloud_io::{load_csv, CsvOptions, PointCloud};
 /// Where the samples come from.
 #[derive(Args, Debug, Clone)]
 pub struct InputArgs {
-    /// Input point cloud: CSV with a header row (comma, semicolon, tab or whitespace).
+    /// Input file, format detected from its content: CSV points (a header row; comma,
+    /// semicolon, tab or whitespace), NRRD (.nrrd, .nhdr), legacy VTK (.vtk: structured
+    /// points, structured or unstructured grid) or VTK XML unstructured grid (.vtu).
     #[arg(value_name = "INPUT")]
     pub path: PathBuf,
     /// Value column (default: the first column that is not a coordinate).
@@ -32,6 +34,10 @@ pub struct InputArgs {
     /// Also merge points closer than this distance (exact duplicates are always merged).
     #[arg(long, value_name = "DISTANCE")]
     pub merge_tolerance: Option<f64>,
+    /// Tetrahedralize a CSV whose points form a complete lattice (Delaunay) instead of
+    /// drawing the lattice's boxes.
+    #[arg(long)]
+    pub delaunay: bool,
 }
 
 /// Loads the samples and reports skipped and merged rows on stderr.

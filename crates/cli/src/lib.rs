@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod contour_cmd;
+pub mod dataset;
 pub mod input;
 pub mod memory;
 mod mesh_cmd;
@@ -23,9 +24,11 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Tetrahedralize a point cloud (3D Delaunay) and write the mesh (.vtu or .vtk).
+    /// Turn any input into cells (Delaunay tetrahedra of a point cloud, a lattice's boxes, a
+    /// grid's or mesh's tetrahedra) and write them (.vtu with value and gradient, or .vtk).
     Mesh(mesh_cmd::MeshArgs),
-    /// Render a point cloud (CSV) to PNG and/or EXR.
+    /// Render a point cloud (CSV), lattice (NRRD, legacy VTK) or mesh (legacy VTK, .vtu) to PNG
+    /// and/or EXR.
     Render(render_cmd::RenderArgs),
     /// Extract isosurfaces (marching tetrahedra) and write them (.ply, .vtp or .obj).
     Contour(contour_cmd::ContourArgs),

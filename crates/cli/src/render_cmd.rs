@@ -1,9 +1,10 @@
-//! `tetcloud render`: load, tetrahedralize, order, render, write PNG and/or EXR.
+//! `tetcloud render`: load, make cells ([`crate::dataset`]: Delaunay tetrahedra, lattice
+//! boxes or a mesh file's cells), order, render, write PNG and/or EXR.
 //!
 //! The frame (`render:` in `--timings`) is the visibility order for this view plus the
 //! renderer's projection, culling, scan conversion, integration and compositing; loading,
-//! tetrahedralization and the view-independent order setup (circumspheres) are timed
-//! separately.
+//! tetrahedralization (or splitting) and the view-independent order setup (circumspheres,
+//! boundary check) are timed separately.
 //!
 //! Before any slow step the command checks what it can: output names and directories
 //! (writable), the scene file's data-independent values, and the image's memory against what
@@ -14,7 +15,7 @@
 //! the scene has contours; `gradients:` in `--timings`). Without `[[light]]` they are lit by a
 //! white head light shining along the view direction.
 
-use crate::{memory, scene};
+use crate::{dataset, memory, scene};
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -23,13 +24,12 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use tetcloud_geom::DVec3;
-use tetcloud_order::{PowerSort, SortDirection, View};
 use tetcloud_render::{
-    render_appearance, Appearance, ClipPlane, Contour, Image, Light, Projection, RenderOptions,
-    Surfaces, Transparency,
+    render_appearance, Appearance, ClipPlane, Contour, Image, Light, RenderOptions, Surfaces,
+    Transparency,
 };
 
-use crate::input::{check_output_extension, load_points, GradientArg, InputArgs};
+use crate::input::{check_output_extension, GradientArg, InputArgs};
 
 /// Arguments of `tetcloud render`.
 #[derive(Args, Debug)]
@@ -188,31 +188,19 @@ fn run_in_pool(
     samples: u32,
 ) -> anyhow::Result<()> {
     let t = Instant::now();
-    let cloud = load_points(&args.input)?;
+    let input = dataset::read(&args.input)?;
     let load_s = t.elapsed().as_secs_f64();
-
-    let t = Instant::now();
-    let tri = tetcloud_delaunay::triangulate(cloud.points.clone())
-        .with_context(|| format!("cannot tetrahedralize {}", args.input.path.display()))?;
-    let values: Vec<f64> = tri
-        .input_index
-        .iter()
-        .map(|&i| cloud.values[i as usize])
-        .collect();
-    let mesh = tri.mesh;
-    let tet_s = t.elapsed().as_secs_f64();
+    let prepared = dataset::prepare(input, &args.input.path, &mut |_, _| {})?;
+    let tet_s = prepared.mesh_time.as_secs_f64();
+    let values = &prepared.values;
 
     let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-    for &p in &mesh.points {
+    for &p in prepared.points() {
         lo = lo.min(p);
         hi = hi.max(p);
     }
     let mut scene = scene_file
-        .resolve(&scene::DataSummary {
-            lo,
-            hi,
-            values: &values,
-        })
+        .resolve(&scene::DataSummary { lo, hi, values })
         .with_context(|| match &args.scene {
             Some(p) => format!("in scene file {}", p.display()),
             None => "in the default scene".to_string(),
@@ -221,7 +209,7 @@ fn run_in_pool(
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }
-    let surfaces = surfaces(&scene, &values)?;
+    let surfaces = surfaces(&scene, values)?;
 
     // Vertex gradients give the contours their normals; only contours need them.
     let t = Instant::now();
@@ -229,30 +217,31 @@ fn run_in_pool(
         None
     } else {
         Some(
-            tetcloud_gradient::vertex_gradients(&mesh, &values, args.gradient.into())
+            prepared
+                .gradients(args.gradient.into())
                 .context("cannot estimate the vertex gradients for the contour normals")?,
         )
     };
     let gradients_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let sorter = PowerSort::new(&mesh).context("cannot prepare the visibility order")?;
+    let orderer = prepared.orderer()?;
     let order_setup_s = t.elapsed().as_secs_f64();
 
     // ---- the frame
     let frame_start = Instant::now();
     let cam = &scene.camera;
-    let view = match cam.projection() {
-        Projection::Perspective { .. } => View::perspective(cam.eye()),
-        Projection::Orthographic { .. } => View::orthographic(cam.forward()),
+    // The order follows the rays that are drawn (the supersampled camera's).
+    let fine = cam
+        .with_size(cam.width() * scene.samples, cam.height() * scene.samples)
+        .context("the supersampled image is too large")?;
+    let order = orderer.order(&fine)?;
+    if let Some(note) = &order.note {
+        eprintln!("{note}");
     }
-    .context("invalid view for the visibility order")?;
-    let order = sorter
-        .order(&view, SortDirection::FrontToBack)
-        .context("cannot order the cells for this view")?;
     let order_s = frame_start.elapsed().as_secs_f64();
     let pixels = u64::from(cam.width()) * u64::from(cam.height()) * u64::from(scene.samples).pow(2);
-    let big = mesh.num_tets() >= 200_000 || pixels >= 4_000_000;
+    let big = prepared.num_cells() >= 200_000 || pixels >= 4_000_000;
     let bar = if big {
         ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr())
     } else {
@@ -272,8 +261,8 @@ fn run_in_pool(
         gradients: gradients.as_deref(),
     };
     let out = render_appearance(
-        &mesh,
-        &values,
+        prepared.drawable(),
+        values,
         &order.cells,
         cam,
         &look,
@@ -309,8 +298,9 @@ fn run_in_pool(
         String::new()
     };
     eprintln!(
-        "{} tets ({} transparent, {} outside the view{clipped}{layered}), {} fragments, {}x{}{samples}",
+        "{} {} ({} transparent, {} outside the view{clipped}{layered}), {} fragments, {}x{}{samples}",
         st.cells,
+        prepared.cell_name(),
         st.culled_transparent,
         st.culled_outside,
         st.fragments,
@@ -328,7 +318,7 @@ fn run_in_pool(
             st.fragments as f64 / st.tiles_seconds.max(1e-12)
         );
         println!("load: {load_s:.6} s");
-        println!("tetrahedralize: {tet_s:.6} s");
+        println!("{}: {tet_s:.6} s", prepared.mesh_step);
         println!("order setup: {order_setup_s:.6} s");
         if gradients.is_some() {
             println!("gradients: {gradients_s:.6} s");

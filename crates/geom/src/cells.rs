@@ -420,6 +420,12 @@ impl LatticeCells {
         self.corners[c]
     }
 
+    /// The corner ids of every box, in cell order.
+    #[must_use]
+    pub fn all_corners(&self) -> &[[u32; 8]] {
+        &self.corners
+    }
+
     /// Whether corner 0 of box `c` has an even lattice index sum `i + j + k` (which of the
     /// two [`FIVE_TETS`] splits the box takes).
     #[must_use]
