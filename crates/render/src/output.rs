@@ -230,14 +230,28 @@ impl Image {
         out
     }
 
-    /// The image as an EXR file (linear premultiplied RGBA, f32).
+    /// The image as an EXR file (linear premultiplied RGBA, f32; RLE-compressed tiles in
+    /// increasing order, so that equal images give equal bytes).
     pub fn to_exr_bytes(&self) -> Result<Vec<u8>, OutputError> {
-        use exr::prelude::{Image as ExrImage, SpecificChannels, Vec2, WritableImage};
+        use exr::prelude::{
+            Encoding, Image as ExrImage, LineOrder, SpecificChannels, Vec2, WritableImage,
+        };
         let channels = SpecificChannels::rgba(|Vec2(x, y): Vec2<usize>| {
             let p = self.rgba(x as u32, y as u32);
             (p[0], p[1], p[2], p[3])
         });
-        let img = ExrImage::from_channels((self.width as usize, self.height as usize), channels);
+        // The crate's fast lossless encoding, with the tiles written in increasing order: the
+        // default order is whichever tile a worker finishes first, so the bytes (not the
+        // pixels) would change from run to run.
+        let encoding = Encoding {
+            line_order: LineOrder::Increasing,
+            ..Encoding::FAST_LOSSLESS
+        };
+        let img = ExrImage::from_encoded_channels(
+            (self.width as usize, self.height as usize),
+            encoding,
+            channels,
+        );
         let mut buf = Cursor::new(Vec::new());
         img.write().to_buffered(&mut buf)?;
         Ok(buf.into_inner())
