@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use super::error::{ColumnRole, LoadError};
-use super::{CsvOptions, Delimiter};
+use super::{CsvOptions, Delimiter, ZColumn};
 
 /// Picks the delimiter from the header line: the first of `,` `;` tab that occurs outside
 /// double quotes, in that order of preference; otherwise runs of whitespace.
@@ -31,7 +31,11 @@ pub(crate) fn sniff_delimiter(header: &[u8]) -> Delimiter {
     }
 }
 
-/// The 0-based indices of the columns used for x, y, z and the value.
+/// Column index standing for "no z column" (planar files under [`ZColumn::Optional`]).
+pub(crate) const NO_COLUMN: usize = usize::MAX;
+
+/// The 0-based indices of the columns used for x, y, z and the value; `xyz[2]` is
+/// [`NO_COLUMN`] for a planar file without a z column.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Columns {
     pub(crate) xyz: [usize; 3],
@@ -40,7 +44,8 @@ pub(crate) struct Columns {
 
 impl Columns {
     /// `(column, slot)` pairs for x, y, z, value (slots 0..4) sorted by column, so that the
-    /// leftmost bad cell of a row is the one reported.
+    /// leftmost bad cell of a row is the one reported (a missing z, [`NO_COLUMN`], sorts
+    /// last and is skipped by the row parser).
     #[must_use]
     pub(crate) fn in_file_order(self) -> [(usize, usize); 4] {
         let mut order = [
@@ -149,11 +154,20 @@ pub(crate) fn resolve_columns(
     for k in 0..3 {
         xyz[k] = match given[k] {
             Some(name) => find_named(names, name, roles[k], path, line)?,
-            None => find_axis(names, b"xyz"[k], roles[k], path, line)?,
+            None => match find_axis(names, b"xyz"[k], roles[k], path, line) {
+                // Only a z column that is *absent* makes a planar file; an ambiguous one is
+                // still an error.
+                Err(LoadError::MissingColumn { .. })
+                    if k == 2 && opts.z_column == ZColumn::Optional =>
+                {
+                    NO_COLUMN
+                }
+                found => found?,
+            },
         };
     }
     for (a, b) in [(0, 1), (0, 2), (1, 2)] {
-        if xyz[a] == xyz[b] {
+        if xyz[a] == xyz[b] && xyz[a] != NO_COLUMN {
             return Err(LoadError::InvalidOption {
                 path: path.to_owned(),
                 message: format!(

@@ -18,6 +18,8 @@
 //!   one case-insensitive match), or else found by the rule: a column named `x`
 //!   (case-insensitively); failing that, the one column whose name is `x` followed by `_`, a
 //!   space, `(` or `[` — so `x_m`, `X (km)` and `x[m]` are x coordinates. Likewise `y`, `z`.
+//!   A file without a z column is an error unless [`CsvOptions::z_column`] is
+//!   [`ZColumn::Optional`]: then it is planar data with `z = 0`.
 //! * **Value column.** [`CsvOptions::value`] by name, else the first column that is not a
 //!   coordinate. Only the coordinate and value columns must hold numbers; other columns may
 //!   hold anything (but every row must have as many fields as the header).
@@ -99,6 +101,18 @@ impl Delimiter {
     }
 }
 
+/// Whether a file must have a z column.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ZColumn {
+    /// A file without a z column is an error ([`LoadError::MissingColumn`]).
+    #[default]
+    Required,
+    /// A file with x and y columns but no z column (by the naming rule; an explicitly named z
+    /// must exist) is *planar* data: every point gets `z = 0` and
+    /// [`PointCloud::coordinate_names`] has no z name.
+    Optional,
+}
+
 /// Options for [`load_csv`]. The default finds the columns by name, skips nothing and merges
 /// exact duplicates only.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -117,6 +131,8 @@ pub struct CsvOptions {
     pub skip_invalid: bool,
     /// Also merge points closer than this distance (must be finite and `>= 0`).
     pub merge_tolerance: Option<f64>,
+    /// Whether the z column may be missing (planar data).
+    pub z_column: ZColumn,
 }
 
 /// Scattered samples loaded from a file, duplicates merged.
@@ -128,6 +144,9 @@ pub struct PointCloud {
     pub values: Vec<f64>,
     /// The header name of the value column.
     pub value_name: String,
+    /// The header names of the x, y and z columns; `None` for a z column the file does not
+    /// have ([`ZColumn::Optional`]: then every z is 0).
+    pub coordinate_names: [Option<String>; 3],
     /// Number of rows skipped as invalid (only with [`CsvOptions::skip_invalid`]).
     pub skipped_rows: usize,
     /// The messages of the first [`MAX_SKIPPED_MESSAGES`] skipped rows.
@@ -302,6 +321,7 @@ fn parse_with(
         points,
         values,
         value_name: names[columns.value].clone(),
+        coordinate_names: columns.xyz.map(|c| names.get(c).cloned()),
         skipped_rows,
         skipped_messages,
         merged_duplicates,
@@ -378,7 +398,9 @@ fn parse_row(
     // Report the leftmost bad cell first.
     let mut out = [0.0; 4];
     for &(col, slot) in order {
-        out[slot] = cell(col)?;
+        if col != columns::NO_COLUMN {
+            out[slot] = cell(col)?;
+        }
     }
     Ok((DVec3::new(out[0], out[1], out[2]), out[3]))
 }

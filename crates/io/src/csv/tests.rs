@@ -920,3 +920,45 @@ proptest! {
         let _ = parse_opts(&text, &opts);
     }
 }
+
+#[test]
+fn planar_files_load_with_z_zero_only_when_allowed() {
+    let text = "lon,x_km,y_km,temp\n9,0,0,1.5\n9,1,0,2\n9,0,2,3\n";
+    // Required (the default): the missing z is named.
+    let e = err(text);
+    assert!(matches!(e, LoadError::MissingColumn { role: ColumnRole::Z, .. }), "{e}");
+    let planar = CsvOptions {
+        z_column: ZColumn::Optional,
+        ..CsvOptions::default()
+    };
+    let cloud = parse_opts(text, &planar).unwrap();
+    assert_eq!(cloud.points, [p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0), p(0.0, 2.0, 0.0)]);
+    assert_eq!(cloud.value_name, "lon");
+    assert_eq!(
+        cloud.coordinate_names,
+        [Some("x_km".to_owned()), Some("y_km".to_owned()), None]
+    );
+    // A 3D file under Optional still reads its z, and names it.
+    let cloud = parse_opts("x,y,z,f\n0,0,5,1\n", &planar).unwrap();
+    assert_eq!(cloud.points, [p(0.0, 0.0, 5.0)]);
+    assert_eq!(cloud.coordinate_names[2].as_deref(), Some("z"));
+    // An explicitly named z must exist, and an ambiguous one is still an error.
+    let named_z = CsvOptions {
+        z: Some("depth".into()),
+        ..planar.clone()
+    };
+    assert!(matches!(
+        err_opts(text, &named_z),
+        LoadError::MissingColumn { role: ColumnRole::Z, .. }
+    ));
+    assert!(matches!(
+        err_opts("x,y,z_a,z_b,f\n0,0,0,0,1\n", &planar),
+        LoadError::AmbiguousColumn { role: ColumnRole::Z, .. }
+    ));
+    // Bad cells of planar rows are still reported at their column.
+    let e = err_opts("x,y,f\n0,0,1\n1,zero,2\n", &planar);
+    assert!(
+        e.to_string().contains(":3:2:"),
+        "the bad cell is line 3, column 2: {e}"
+    );
+}
