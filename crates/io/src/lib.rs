@@ -34,7 +34,9 @@ pub mod surface;
 pub mod vtk;
 
 pub use atomic::{atomic_write, atomic_write_all, check_writable};
-pub use csv::{load_csv, parse_csv, CsvOptions, Delimiter, LoadError, PointCloud, ZColumn};
+pub use csv::{
+    load_csv, parse_csv, CsvOptions, Delimiter, LoadError, PointCloud, ValueColumn, ZColumn,
+};
 pub use dataset::{
     CellType, CurvilinearGrid, Dataset, Lattice, SampleType, UnstructuredMesh, ValueLocation,
 };

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use super::error::{ColumnRole, LoadError};
-use super::{CsvOptions, Delimiter, ZColumn};
+use super::{CsvOptions, Delimiter, ValueColumn, ZColumn};
 
 /// Picks the delimiter from the header line: the first of `,` `;` tab that occurs outside
 /// double quotes, in that order of preference; otherwise runs of whitespace.
@@ -35,7 +35,7 @@ pub(crate) fn sniff_delimiter(header: &[u8]) -> Delimiter {
 pub(crate) const NO_COLUMN: usize = usize::MAX;
 
 /// The 0-based indices of the columns used for x, y, z and the value; `xyz[2]` is
-/// [`NO_COLUMN`] for a planar file without a z column.
+/// [`NO_COLUMN`] for a planar file without a z column, `value` for points without values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Columns {
     pub(crate) xyz: [usize; 3],
@@ -177,18 +177,22 @@ pub(crate) fn resolve_columns(
             });
         }
     }
-    let value =
-        match &opts.value {
-            Some(name) => find_named(names, name, ColumnRole::Value, path, line)?,
-            None => (0..names.len()).find(|i| !xyz.contains(i)).ok_or_else(|| {
-                LoadError::MissingColumn {
+    let value = match (&opts.value, opts.value_column) {
+        (_, ValueColumn::Ignored) => NO_COLUMN,
+        (Some(name), _) => find_named(names, name, ColumnRole::Value, path, line)?,
+        (None, mode) => match (0..names.len()).find(|i| !xyz.contains(i)) {
+            Some(i) => i,
+            None if mode == ValueColumn::Optional => NO_COLUMN,
+            None => {
+                return Err(LoadError::MissingColumn {
                     path: path.to_owned(),
                     line,
                     role: ColumnRole::Value,
                     wanted: "besides the coordinates".to_owned(),
                     available: names.to_vec(),
-                }
-            })?,
-        };
+                })
+            }
+        },
+    };
     Ok(Columns { xyz, value })
 }

@@ -21,7 +21,7 @@
 //!   A file without a z column is an error unless [`CsvOptions::z_column`] is
 //!   [`ZColumn::Optional`]: then it is planar data with `z = 0`.
 //! * **Value column.** [`CsvOptions::value`] by name, else the first column that is not a
-//!   coordinate. Only the coordinate and value columns must hold numbers; other columns may
+//!   coordinate; [`CsvOptions::value_column`] lets a file have none (points only). Only the coordinate and value columns must hold numbers; other columns may
 //!   hold anything (but every row must have as many fields as the header).
 //! * **Numbers.** What Rust's `f64::from_str` accepts (`1`, `-2.5`, `.5`, `3e-7`), finite
 //!   only: NaN and infinities are errors.
@@ -113,6 +113,21 @@ pub enum ZColumn {
     Optional,
 }
 
+/// Whether a file must have a value column.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ValueColumn {
+    /// A file whose only columns are the coordinates is an error
+    /// ([`LoadError::MissingColumn`]).
+    #[default]
+    Required,
+    /// A file with no column besides the coordinates (and no [`CsvOptions::value`]) loads
+    /// as points only: [`PointCloud::value_name`] is empty and every value is 0.
+    Optional,
+    /// Read the coordinates only, whatever other columns there are: as for a file without a
+    /// value column.
+    Ignored,
+}
+
 /// Options for [`load_csv`]. The default finds the columns by name, skips nothing and merges
 /// exact duplicates only.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -133,6 +148,8 @@ pub struct CsvOptions {
     pub merge_tolerance: Option<f64>,
     /// Whether the z column may be missing (planar data).
     pub z_column: ZColumn,
+    /// Whether there must be a value column.
+    pub value_column: ValueColumn,
 }
 
 /// Scattered samples loaded from a file, duplicates merged.
@@ -142,7 +159,9 @@ pub struct PointCloud {
     pub points: Vec<DVec3>,
     /// `values[i]` is the value at `points[i]` (the mean over merged rows).
     pub values: Vec<f64>,
-    /// The header name of the value column.
+    /// The header name of the value column; empty when no value column was read
+    /// ([`ValueColumn::Optional`] on a file without one, [`ValueColumn::Ignored`]): then every
+    /// value is 0.
     pub value_name: String,
     /// The header names of the x, y and z columns; `None` for a z column the file does not
     /// have ([`ZColumn::Optional`]: then every z is 0).
@@ -320,7 +339,7 @@ fn parse_with(
     Ok(PointCloud {
         points,
         values,
-        value_name: names[columns.value].clone(),
+        value_name: names.get(columns.value).cloned().unwrap_or_default(),
         coordinate_names: columns.xyz.map(|c| names.get(c).cloned()),
         skipped_rows,
         skipped_messages,

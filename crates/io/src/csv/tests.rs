@@ -926,13 +926,25 @@ fn planar_files_load_with_z_zero_only_when_allowed() {
     let text = "lon,x_km,y_km,temp\n9,0,0,1.5\n9,1,0,2\n9,0,2,3\n";
     // Required (the default): the missing z is named.
     let e = err(text);
-    assert!(matches!(e, LoadError::MissingColumn { role: ColumnRole::Z, .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            LoadError::MissingColumn {
+                role: ColumnRole::Z,
+                ..
+            }
+        ),
+        "{e}"
+    );
     let planar = CsvOptions {
         z_column: ZColumn::Optional,
         ..CsvOptions::default()
     };
     let cloud = parse_opts(text, &planar).unwrap();
-    assert_eq!(cloud.points, [p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0), p(0.0, 2.0, 0.0)]);
+    assert_eq!(
+        cloud.points,
+        [p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0), p(0.0, 2.0, 0.0)]
+    );
     assert_eq!(cloud.value_name, "lon");
     assert_eq!(
         cloud.coordinate_names,
@@ -949,11 +961,17 @@ fn planar_files_load_with_z_zero_only_when_allowed() {
     };
     assert!(matches!(
         err_opts(text, &named_z),
-        LoadError::MissingColumn { role: ColumnRole::Z, .. }
+        LoadError::MissingColumn {
+            role: ColumnRole::Z,
+            ..
+        }
     ));
     assert!(matches!(
         err_opts("x,y,z_a,z_b,f\n0,0,0,0,1\n", &planar),
-        LoadError::AmbiguousColumn { role: ColumnRole::Z, .. }
+        LoadError::AmbiguousColumn {
+            role: ColumnRole::Z,
+            ..
+        }
     ));
     // Bad cells of planar rows are still reported at their column.
     let e = err_opts("x,y,f\n0,0,1\n1,zero,2\n", &planar);
@@ -961,4 +979,40 @@ fn planar_files_load_with_z_zero_only_when_allowed() {
         e.to_string().contains(":3:2:"),
         "the bad cell is line 3, column 2: {e}"
     );
+}
+
+#[test]
+fn points_without_values_load_only_when_allowed() {
+    let text = "x,y,z\n0,0,0\n1,0,0\n0,0,0\n";
+    let e = err(text);
+    assert!(
+        matches!(
+            e,
+            LoadError::MissingColumn {
+                role: ColumnRole::Value,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let optional = CsvOptions {
+        value_column: ValueColumn::Optional,
+        ..CsvOptions::default()
+    };
+    let cloud = parse_opts(text, &optional).unwrap();
+    assert_eq!(cloud.points, [p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0)]);
+    assert_eq!(cloud.values, [0.0, 0.0]);
+    assert_eq!(cloud.value_name, "");
+    assert_eq!(cloud.merged_duplicates, 1);
+    // Optional still reads a value column that is there.
+    let cloud = parse_opts("x,y,z,f\n0,0,0,2\n", &optional).unwrap();
+    assert_eq!((cloud.values[0], cloud.value_name.as_str()), (2.0, "f"));
+    // Ignored skips it, bad cells included.
+    let ignored = CsvOptions {
+        value_column: ValueColumn::Ignored,
+        ..CsvOptions::default()
+    };
+    let cloud = parse_opts("x,y,z,f\n0,0,0,oops\n1,2,3,\n", &ignored).unwrap();
+    assert_eq!(cloud.points, [p(0.0, 0.0, 0.0), p(1.0, 2.0, 3.0)]);
+    assert_eq!(cloud.value_name, "");
 }
