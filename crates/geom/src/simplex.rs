@@ -156,6 +156,88 @@ pub fn polygon_normal(p: &[DVec3]) -> DVec3 {
     n
 }
 
+/// The solid angle (steradians) of tetrahedron `p` at its vertex `k`, by Van Oosterom &
+/// Strackee (1983): `tan(Ω/2) = |a·(b×c)| / (abc + (a·b)c + (a·c)b + (b·c)a)` with `a, b, c`
+/// the edges from the vertex. The four of a tetrahedron sum to less than `2π`; the angles of
+/// the tetrahedra around an interior vertex of a mesh sum to `4π`.
+///
+/// ```
+/// use tetcloud_geom::{simplex::solid_angle, DVec3};
+/// // The corner of a cube: an eighth of the sphere.
+/// let w = solid_angle([DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z], 0);
+/// assert!((w - std::f64::consts::PI / 2.0).abs() < 1e-14);
+/// ```
+#[must_use]
+pub fn solid_angle(p: [DVec3; 4], k: usize) -> f64 {
+    let o = p[k];
+    let mut e = [DVec3::ZERO; 3];
+    let mut n = 0;
+    for (i, q) in p.iter().enumerate() {
+        if i != k {
+            e[n] = *q - o;
+            n += 1;
+        }
+    }
+    let [a, b, c] = e;
+    let (la, lb, lc) = (a.length(), b.length(), c.length());
+    let num = a.dot(b.cross(c)).abs();
+    let den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    2.0 * num.atan2(den)
+}
+
+/// The six dihedral angles (radians) of tetrahedron `p`, one per edge, from the unit normals
+/// of the two faces that meet there: `π − angle(n_i, n_j)` for outward normals. `None` if flat.
+#[must_use]
+pub fn dihedral_angles(p: [DVec3; 4]) -> Option<[f64; 6]> {
+    let v = signed_volume(p);
+    if v == 0.0 || !v.is_finite() {
+        return None;
+    }
+    // Outward normal of the face opposite vertex i.
+    let normal = |i: usize| -> Option<DVec3> {
+        let f: Vec<DVec3> = (0..4).filter(|&j| j != i).map(|j| p[j]).collect();
+        let n = (f[1] - f[0]).cross(f[2] - f[0]);
+        let n = if n.dot(p[i] - f[0]) > 0.0 { -n } else { n };
+        n.try_normalize()
+    };
+    let n = [normal(0)?, normal(1)?, normal(2)?, normal(3)?];
+    let mut out = [0.0; 6];
+    let mut k = 0;
+    for i in 0..4 {
+        for j in i + 1..4 {
+            out[k] = std::f64::consts::PI - n[i].dot(n[j]).clamp(-1.0, 1.0).acos();
+            k += 1;
+        }
+    }
+    Some(out)
+}
+
+/// The radius ratio `3·r_in / R_circ` of tetrahedron `p`: 1 for the regular tetrahedron,
+/// towards 0 for slivers and needles. `None` if flat.
+///
+/// ```
+/// use tetcloud_geom::{simplex::radius_ratio, DVec3};
+/// let s = 1.0 / 2f64.sqrt();
+/// let regular = [
+///     DVec3::new(1.0, 0.0, -s), DVec3::new(-1.0, 0.0, -s),
+///     DVec3::new(0.0, 1.0, s), DVec3::new(0.0, -1.0, s),
+/// ];
+/// assert!((radius_ratio(regular).unwrap() - 1.0).abs() < 1e-12);
+/// ```
+#[must_use]
+pub fn radius_ratio(p: [DVec3; 4]) -> Option<f64> {
+    let v = signed_volume(p).abs();
+    let sphere = circumsphere(p)?;
+    let area = |a: DVec3, b: DVec3, c: DVec3| 0.5 * (b - a).cross(c - a).length();
+    let faces = area(p[1], p[2], p[3])
+        + area(p[0], p[2], p[3])
+        + area(p[0], p[1], p[3])
+        + area(p[0], p[1], p[2]);
+    let r_in = 3.0 * v / faces;
+    let r = 3.0 * r_in / sphere.radius_squared.sqrt();
+    r.is_finite().then_some(r)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -214,6 +296,28 @@ mod tests {
             assert!((v[0] + m * (p[k] - p[0]) - v[k]).length() < 1e-13);
         }
         assert_eq!(vector_interpolant([DVec3::ZERO; 4], v), None);
+    }
+
+    #[test]
+    fn angles_of_the_corner_tetrahedron() {
+        let p = [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
+        let a = dihedral_angles(p).unwrap();
+        let right = std::f64::consts::FRAC_PI_2;
+        // Three right angles at the origin's edges, three of acos(1/√3) at the others.
+        let mut sorted = a;
+        sorted.sort_by(f64::total_cmp);
+        for x in &sorted[..3] {
+            assert!((x - (1.0 / 3f64.sqrt()).acos()).abs() < 1e-12, "{a:?}");
+        }
+        for x in &sorted[3..] {
+            assert!((x - right).abs() < 1e-12, "{a:?}");
+        }
+        let total: f64 = (0..4).map(|k| solid_angle(p, k)).sum();
+        assert!(total < 2.0 * std::f64::consts::PI);
+        assert_eq!(
+            dihedral_angles([DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::X + DVec3::Y]),
+            None
+        );
     }
 
     #[test]
