@@ -16,7 +16,6 @@ pub use crate::input::GradientArg;
 use crate::input::{load_points, InputArgs};
 use crate::progress::Progress;
 
-
 /// What to do with vertices whose value equals an isovalue exactly.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
 pub enum TiesArg {

@@ -6,12 +6,16 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod contour_cmd;
+pub mod defaults;
+pub mod dtfe;
 pub mod input;
+pub mod mapping;
 pub mod memory;
 mod mesh_cmd;
 pub mod progress;
 mod render_cmd;
 pub mod scene;
+pub mod shape;
 
 /// Renders scattered 3D scalar data as a glowing density cloud with contour surfaces.
 #[derive(Parser, Debug)]

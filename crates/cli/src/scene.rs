@@ -26,15 +26,22 @@
 //!   defaults to `false`. Directions and normals are stored normalized.
 //! * `[camera] samples = N`: N×N sub-pixel samples, an integer from 1 to [`MAX_SAMPLES`];
 //!   default 1.
+//! * `[cloud] map` is `"linear"`, `"log"` or `"symlog"` ([`crate::mapping`]): how values are
+//!   mapped before rendering; without it the mapping is chosen from the data. Band ranges and
+//!   contour values stay in data units and are mapped with the values, so a log-mapped band's
+//!   colour and density are linear in `log10` of the value.
+//! * Without bands, the transfer function is [`crate::defaults::default_transfer`] of the
+//!   mapped values.
 
 use std::path::Path;
 
 use anyhow::{bail, Context};
 use serde::Deserialize;
 use tetcloud_geom::DVec3;
-use tetcloud_render::{
-    Background, Band, Camera, ColorMode, Projection, TransferError, TransferFunction,
-};
+use tetcloud_render::{Background, Band, Camera, ColorMode, Projection, TransferFunction};
+
+use crate::defaults::{band_message, default_transfer};
+use crate::mapping::{MapName, ValueMap};
 
 /// The largest `samples` (per axis): 16² = 256 rays per pixel.
 pub const MAX_SAMPLES: u32 = 16;
@@ -93,6 +100,8 @@ pub struct CloudSection {
     pub density_scale: Option<f64>,
     /// `"constant"` or `"mixture"`.
     pub mode: Option<ModeName>,
+    /// `"linear"`, `"log"` or `"symlog"`.
+    pub map: Option<MapName>,
     /// `[[cloud.band]]`.
     pub band: Option<Vec<BandSection>>,
 }
@@ -195,6 +204,24 @@ pub struct DataSummary<'a> {
     pub hi: DVec3,
     /// The values.
     pub values: &'a [f64],
+}
+
+/// How the default camera frames the data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Framing {
+    /// The box's corners stay inside the view shrunk by this factor (`1.06`: a 6% margin).
+    pub margin: f64,
+    /// The fraction of the image's width kept free on the right (for a legend), `0..0.5`.
+    pub reserve_right: f64,
+}
+
+impl Default for Framing {
+    fn default() -> Self {
+        Self {
+            margin: 1.06,
+            reserve_right: 0.0,
+        }
+    }
 }
 
 /// How a contour surface lets light through (DESIGN.md "Contour surfaces").
@@ -372,11 +399,14 @@ impl SceneFile {
     /// The first invalid value, naming its key and what was expected.
     pub fn check(&self) -> anyhow::Result<()> {
         if self.cloud.as_ref().is_some_and(|c| c.band.is_some()) {
-            self.resolve_transfer(&DataSummary {
-                lo: DVec3::ZERO,
-                hi: DVec3::ONE,
-                values: &[],
-            })?;
+            self.resolve_transfer(
+                &DataSummary {
+                    lo: DVec3::ZERO,
+                    hi: DVec3::ONE,
+                    values: &[],
+                },
+                &ValueMap::Linear,
+            )?;
         }
         self.resolve_background()?;
         self.resolve_surfaces()?;
@@ -385,13 +415,34 @@ impl SceneFile {
         Ok(())
     }
 
-    /// Checks the values and fills in defaults from the data.
+    /// `[cloud] map`, if given.
+    #[must_use]
+    pub fn map_name(&self) -> Option<MapName> {
+        self.cloud.as_ref().and_then(|c| c.map)
+    }
+
+    /// Checks the values and fills in defaults from the data, with linear values and the
+    /// default framing.
     ///
     /// # Errors
     /// The first invalid value, naming its key and what was expected.
     pub fn resolve(&self, data: &DataSummary<'_>) -> anyhow::Result<Scene> {
-        let camera = self.resolve_camera(data)?;
-        let transfer = self.resolve_transfer(data)?;
+        self.resolve_with(data, &ValueMap::Linear, &Framing::default())
+    }
+
+    /// [`SceneFile::resolve`] with values mapped by `map` (band ranges are mapped too; the
+    /// data's values stay in data units) and the default camera framed by `framing`.
+    ///
+    /// # Errors
+    /// The first invalid value, naming its key and what was expected.
+    pub fn resolve_with(
+        &self,
+        data: &DataSummary<'_>,
+        map: &ValueMap,
+        framing: &Framing,
+    ) -> anyhow::Result<Scene> {
+        let camera = self.resolve_camera(data, framing)?;
+        let transfer = self.resolve_transfer(data, map)?;
         let background = self.resolve_background()?;
         let (contours, lights, clips) = self.resolve_surfaces()?;
         let samples = self.samples()?;
@@ -461,14 +512,23 @@ impl SceneFile {
         Ok((contours, lights, clips))
     }
 
-    fn resolve_camera(&self, data: &DataSummary<'_>) -> anyhow::Result<Camera> {
+    /// The camera alone, framed by `framing` when the scene gives no eye.
+    ///
+    /// # Errors
+    /// The first invalid camera value, naming its key.
+    pub fn resolve_camera(
+        &self,
+        data: &DataSummary<'_>,
+        framing: &Framing,
+    ) -> anyhow::Result<Camera> {
         let cam = self.camera.as_ref();
         let get = |f: fn(&CameraSection) -> Option<[f64; 3]>| cam.and_then(f).map(vec3);
         let (centre, radius) = (
             (data.lo + data.hi) * 0.5,
             ((data.hi - data.lo).length() * 0.5).max(1e-12),
         );
-        let target = get(|c| c.target).unwrap_or(centre);
+        let given_target = get(|c| c.target);
+        let target = given_target.unwrap_or(centre);
         let up = get(|c| c.up).unwrap_or(DVec3::Z);
         let projection = match (cam.and_then(|c| c.fov_y), cam.and_then(|c| c.ortho_height)) {
             (Some(_), Some(_)) => bail!(
@@ -480,28 +540,45 @@ impl SceneFile {
             },
         };
         let (width, height) = self.checked_image_size()?;
-        let eye = get(|c| c.eye).unwrap_or_else(|| {
-            // A three-quarter view from the front, slightly above, just far enough that the
-            // bounding box's corners fit the view with a 6% margin (the bounding sphere
-            // framed flat data loosely).
-            let dir = DVec3::new(0.35, -1.0, 0.55).normalize();
-            let distance = match projection {
-                Projection::Perspective { fov_y_degrees } => framing_distance(
-                    data,
-                    target,
-                    dir,
-                    up,
-                    (fov_y_degrees.to_radians() / 2.0).tan(),
-                    f64::from(width) / f64::from(height),
-                ),
-                Projection::Orthographic { .. } => 4.0 * radius,
-            };
-            target + dir * distance
-        });
+        let (eye, target) = match get(|c| c.eye) {
+            Some(eye) => (eye, target),
+            None => {
+                // A three-quarter view from the front, slightly above, just far enough that
+                // the bounding box's corners fit the view with the margin (the bounding sphere
+                // framed flat data loosely); shifted sideways to keep `reserve_right` free
+                // when the target is not given.
+                let dir = DVec3::new(0.35, -1.0, 0.55).normalize();
+                let reserve = if given_target.is_some() {
+                    0.0
+                } else {
+                    framing.reserve_right.clamp(0.0, 0.5)
+                };
+                match projection {
+                    Projection::Perspective { fov_y_degrees } => {
+                        let view = View {
+                            dir,
+                            up,
+                            tan_half: (fov_y_degrees.to_radians() / 2.0).tan(),
+                            aspect: f64::from(width) / f64::from(height),
+                            margin: framing.margin.max(1.0),
+                            reserve,
+                        };
+                        let (distance, shift) = framing_distance(data, target, &view);
+                        let t = target + shift;
+                        (t + dir * distance, t)
+                    }
+                    Projection::Orthographic { .. } => (target + dir * 4.0 * radius, target),
+                }
+            }
+        };
         Camera::new(eye, target, up, projection, width, height).context("camera: invalid settings")
     }
 
-    fn resolve_transfer(&self, data: &DataSummary<'_>) -> anyhow::Result<TransferFunction> {
+    fn resolve_transfer(
+        &self,
+        data: &DataSummary<'_>,
+        map: &ValueMap,
+    ) -> anyhow::Result<TransferFunction> {
         let cloud = self.cloud.as_ref();
         let scale = match cloud.and_then(|c| c.density_scale) {
             Some(s) => Some(non_negative("cloud.density_scale", s)?),
@@ -509,12 +586,18 @@ impl SceneFile {
         };
         let mode = cloud.and_then(|c| c.mode);
         let Some(bands) = cloud.and_then(|c| c.band.as_ref()) else {
-            return default_transfer(data, scale, mode.map_or(DEFAULT_COLOR_MODE, Into::into));
+            return default_transfer(
+                &map.apply(data.values),
+                matches!(map, ValueMap::SymLog { .. }),
+                (data.hi - data.lo).length(),
+                scale,
+                mode.map_or(DEFAULT_COLOR_MODE, Into::into),
+            );
         };
         let mut with_hi = None;
         let mut out = Vec::with_capacity(bands.len());
         for (k, b) in bands.iter().enumerate() {
-            out.push(resolve_band(k, b)?);
+            out.push(map_band(k, resolve_band(k, b)?, map)?);
             if b.color_hi.is_some() && with_hi.is_none() {
                 with_hi = Some(k);
             }
@@ -653,46 +736,39 @@ fn resolve_contour(k: usize, c: &ContourSection) -> anyhow::Result<ContourSpec> 
     })
 }
 
-/// A transfer-function error in the scene file's terms. The scene's own checks
-/// ([`resolve_band`]) catch every per-band problem first; what is left is the order of bands.
-fn band_message(e: &TransferError) -> String {
-    match e {
-        TransferError::Overlap { band, lo, prev, prev_hi } => format!(
-            "cloud.band[{band}].range: expected bands sorted and not overlapping, but it starts at {lo:?}, before cloud.band[{prev}] ends at {prev_hi:?}"
-        ),
-        TransferError::EmptyRange { band, lo, hi } => {
-            format!("cloud.band[{band}].range: expected [lo, hi] with lo < hi, found [{lo:?}, {hi:?}]")
-        }
-        other => format!("cloud: {other}"),
-    }
-}
-
-/// Quantile of sorted data.
-fn quantile(sorted: &[f64], q: f64) -> f64 {
-    let k = ((sorted.len() - 1) as f64 * q).round() as usize;
-    sorted[k.min(sorted.len() - 1)]
-}
-
-/// `a + (b − a)·t` without overflow for any finite `a`, `b` and `t` in `[0, 1]`.
-fn lerp(a: f64, b: f64, t: f64) -> f64 {
-    a * (1.0 - t) + b * t
-}
-
-/// The distance from `target` along `dir` at which every corner of the data's bounding box
-/// is inside a perspective view with half-height `tan_half` (and aspect `aspect`), with a 6%
-/// margin; at least far enough that the eye is outside the box's bounding sphere.
-fn framing_distance(
-    data: &DataSummary<'_>,
-    target: DVec3,
+/// A default view direction and the part of the image the data must fit in.
+struct View {
+    /// From the target towards the eye (unit).
     dir: DVec3,
     up: DVec3,
+    /// `tan(fov_y / 2)`.
     tan_half: f64,
+    /// Width / height.
     aspect: f64,
-) -> f64 {
-    let forward = -dir;
-    let right = forward.cross(up).normalize_or(DVec3::X);
+    /// The view shrunk by this factor (≥ 1) is what the corners must stay in.
+    margin: f64,
+    /// The fraction of the width kept free on the right.
+    reserve: f64,
+}
+
+/// The distance from `target` along `dir`, and the sideways shift of eye and target, at
+/// which every corner of the data's bounding box is inside the perspective view's part left
+/// of the reserved strip, shrunk by the margin; at least far enough that the eye is outside
+/// the box's bounding sphere.
+///
+/// With the eye at `target + shift + dir·d` looking along `f = −dir`, a corner `p` (relative
+/// to `target`) sits at the horizontal tangent `u = (p·r − s)/(d + p·f)`; the shift
+/// `s = −u_c·d` puts the box centre at the free region's centre `u_c`, and each bound
+/// `|u − u_c| ≤ w` is linear in `d`.
+fn framing_distance(data: &DataSummary<'_>, target: DVec3, v: &View) -> (f64, DVec3) {
+    let forward = -v.dir;
+    let right = forward.cross(v.up).normalize_or(DVec3::X);
     let true_up = right.cross(forward);
-    let (tan_y, tan_x) = (tan_half / 1.06, tan_half * aspect / 1.06);
+    let a = v.tan_half * v.aspect;
+    // The free region [−a, a(1 − 2·reserve)]: centre and half-width, shrunk by the margin.
+    let u_c = -a * v.reserve;
+    let w = a * (1.0 - v.reserve) / v.margin;
+    let tan_y = v.tan_half / v.margin;
     let radius = ((data.hi - data.lo).length() * 0.5).max(1e-12);
     let mut distance = radius * 1.05;
     for k in 0..8 {
@@ -702,96 +778,27 @@ fn framing_distance(
             if k & 4 == 0 { data.lo.z } else { data.hi.z },
         ) - target;
         // The corner's depth in front of the eye is `distance + corner·forward`.
-        let depth_offset = corner.dot(forward);
+        let (x, y, depth_offset) = (corner.dot(right), corner.dot(true_up), corner.dot(forward));
         distance = distance
-            .max(corner.dot(right).abs() / tan_x - depth_offset)
-            .max(corner.dot(true_up).abs() / tan_y - depth_offset);
+            .max((x - (u_c + w) * depth_offset) / w)
+            .max(-(x - (u_c - w) * depth_offset) / w)
+            .max(y.abs() / tan_y - depth_offset);
     }
-    distance
+    (distance, right * (-u_c * distance))
 }
 
-/// The default transfer function: a glowing ramp over the upper part of the value
-/// distribution (from the median to the maximum) in four bands, density rising linearly to
-/// the maximum, colours from deep red through orange to pale yellow; the density scale makes
-/// a ray through the whole box about 4 optical depths at the densest value. In
-/// [`ColorMode::Mixture`] the colours blend smoothly across each band; in
-/// [`ColorMode::Constant`] each band has the mean of its ends' colours.
-///
-/// Band edges are interpolated without overflow, so values anywhere in the `f64` range work.
-///
-/// # Errors
-/// When there are no values, or they reach the largest finite number (no finite band can
-/// hold the maximum).
-pub fn default_transfer(
-    data: &DataSummary<'_>,
-    scale: Option<f64>,
-    mode: ColorMode,
-) -> anyhow::Result<TransferFunction> {
-    if data.values.is_empty() {
-        bail!("no values to build a transfer function from");
-    }
-    let mut sorted = data.values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let (min, max) = (sorted[0], sorted[sorted.len() - 1]);
-    let mut lo = quantile(&sorted, 0.5).max(lerp(min, max, 0.05));
-    let mut hi = max;
-    if hi <= lo {
-        // Constant (or nearly constant) data: one band around the value.
-        let pad = max.abs().max(1.0) * 1e-6;
-        lo = min - pad;
-        hi = max + pad;
-        if !lo.is_finite() {
-            lo = min.next_down();
-        }
-        if !hi.is_finite() {
-            hi = max;
-        }
-    }
-    let palette = [
-        [0.25, 0.02, 0.10],
-        [0.75, 0.12, 0.10],
-        [1.0, 0.45, 0.08],
-        [1.0, 0.78, 0.30],
-        [1.0, 0.97, 0.80],
-    ];
-    let n = palette.len() - 1;
-    // The top band reaches just past the maximum (bands are half-open).
-    let hi_edge = match hi + (hi - lo) * 1e-9 {
-        e if e.is_finite() && e > hi => e,
-        _ => hi.next_up(),
-    };
-    if !hi_edge.is_finite() {
+/// A checked band with its range mapped to the renderer's coordinate.
+fn map_band(k: usize, b: Band, map: &ValueMap) -> anyhow::Result<Band> {
+    let range = [map.forward(b.range[0]), map.forward(b.range[1])];
+    if range[0] >= range[1] {
         bail!(
-            "the values reach {max:?}, the largest finite number: no band of the default transfer function can hold them; give [[cloud.band]] ranges or rescale the values"
+            "cloud.band[{k}].range: [{:?}, {:?}] is empty on the {} value mapping (a log mapping needs ranges above 0)",
+            b.range[0],
+            b.range[1],
+            map.name().as_str()
         );
     }
-    let bands: Vec<Band> = (0..n)
-        .map(|k| {
-            let a = lerp(lo, hi, k as f64 / n as f64);
-            let b = if k + 1 == n {
-                hi_edge
-            } else {
-                lerp(lo, hi, (k + 1) as f64 / n as f64)
-            };
-            let (color, color_hi) = match mode {
-                ColorMode::Mixture => (palette[k], Some(palette[k + 1])),
-                ColorMode::Constant => (
-                    std::array::from_fn(|c| 0.5 * (palette[k][c] + palette[k + 1][c])),
-                    None,
-                ),
-            };
-            Band {
-                range: [a, b],
-                color,
-                color_hi,
-                density: [k as f64 / n as f64, (k + 1) as f64 / n as f64],
-                sigma: None,
-            }
-        })
-        .collect();
-    let diag = (data.hi - data.lo).length().max(1e-12);
-    let scale = scale.unwrap_or(8.0 / diag);
-    TransferFunction::new(bands, scale, mode).map_err(|e| anyhow::anyhow!(band_message(&e)))
+    Ok(Band { range, ..b })
 }
 
 #[cfg(test)]

@@ -269,18 +269,14 @@ fn mode_without_bands_picks_the_default_colouring() {
         .iter()
         .all(|b| b.color_hi.is_some()));
     assert_eq!(default.transfer.mode(), DEFAULT_COLOR_MODE);
-    // The same bands either way; the constant colour is the mean of the band's ends.
-    for (c, m) in constant
-        .transfer
-        .bands()
-        .iter()
-        .zip(mixture.transfer.bands())
-    {
-        assert_eq!((c.range, c.density), (m.range, m.density));
-        let hi = m.color_hi.unwrap();
-        let mean: [f64; 3] = std::array::from_fn(|k| 0.5 * (m.color[k] + hi[k]));
-        assert_eq!(c.color, mean);
-    }
+    // The same range either way, with narrower bands in constant mode (each band the mean
+    // of its ends' colours, so it costs no more per fragment than one band).
+    let (c, m) = (constant.transfer.bands(), mixture.transfer.bands());
+    // (0..99: the 99.5th percentile is the maximum, so no saturated band on top.)
+    assert_eq!(c.len(), crate::defaults::CONSTANT_BANDS);
+    assert_eq!(m.len(), crate::defaults::MIXTURE_BANDS);
+    assert_eq!(c[0].range[0], m[0].range[0]);
+    assert_eq!(c.last().map(|b| b.range[1]), m.last().map(|b| b.range[1]));
     // density_scale takes effect without bands too.
     let scaled = resolve("[cloud]\ndensity_scale = 2.5\n", &values).unwrap();
     assert_eq!(scaled.transfer.density_scale(), 2.5);
