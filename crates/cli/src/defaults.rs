@@ -3,8 +3,14 @@
 //!
 //! # Design
 //!
-//! * **Range from quantiles.** The ramp runs from the median of the mapped values `t` to their
-//!   99.5th percentile, so one extreme value cannot stretch the ramp until every cell is
+//! * **Range from quantiles.** The ramp runs from the median of the mapped values `t`
+//!   **weighted by volume** (each vertex by a quarter of the volume of the tetrahedra around
+//!   it: a quantile of the field over the data's hull rather than over the samples) to the
+//!   larger of the volume-weighted and the plain 99.5th percentile. Where samples cluster
+//!   (dense casts, particle clusters, a DTFE density's peaks) the plain median would sit in a
+//!   tiny share of the volume and the cloud would be a few specks; the plain upper quantile
+//!   still reaches into the peaks, which hold many samples in little volume. The upper quantile
+//!   keeps so that one extreme value cannot stretch the ramp until every cell is
 //!   transparent (the failure of a min/max ramp on heavy-tailed data). Values above the 99.5th
 //!   percentile get one more band at the ramp's top colour and density; values below the
 //!   median are transparent, so the upper half of the distribution shows as a cloud inside
@@ -19,8 +25,12 @@
 //! * **Colour modes.** In [`ColorMode::Constant`] each band has the mean of its ends' colours
 //!   and the ramp has [`CONSTANT_BANDS`] narrower bands; in [`ColorMode::Mixture`] colours
 //!   blend across [`MIXTURE_BANDS`] bands. Density is continuous across band edges either way.
-//! * **Density scale.** A ray through the whole box accumulates about 4 optical depths at the
-//!   densest value (`8 / diagonal` per world unit, density 1 at the top).
+//! * **Density scale (exposure).** At least `8 / diagonal` per world unit (a ray along the
+//!   whole diagonal at the densest value accumulates 8 optical depths), raised so that the
+//!   field's volume-weighted mean density `ρ̄` gives a ray across the box (`diagonal/√3`)
+//!   about [`MEAN_OPTICAL_DEPTH`] — for data whose bright part fills little of the volume
+//!   (clustered particles) — but by at most [`MAX_EXPOSURE_BOOST`] times. For ordinary data
+//!   `ρ̄ ≈ 0.2–0.3` and the two agree.
 //!
 //! Band edges are interpolated without overflow, so values anywhere in the `f64` range work.
 
@@ -36,6 +46,11 @@ pub const CONSTANT_BANDS: usize = 8;
 pub const RAMP_LO_QUANTILE: f64 = 0.5;
 /// The upper quantile of the ramp.
 pub const RAMP_HI_QUANTILE: f64 = 0.995;
+
+/// The optical depth the mean density gives a ray across the box.
+pub const MEAN_OPTICAL_DEPTH: f64 = 1.2;
+/// The exposure is raised by at most this factor over `8 / diagonal`.
+pub const MAX_EXPOSURE_BOOST: f64 = 10.0;
 
 /// Warm palette, linear RGB, from the ramp's bottom to its top.
 const WARM: [[f64; 3]; 5] = [
@@ -60,6 +75,43 @@ const COOL: [[f64; 3]; 5] = [
 pub fn quantile(sorted: &[f64], q: f64) -> f64 {
     let k = ((sorted.len() - 1) as f64 * q).round() as usize;
     sorted[k.min(sorted.len() - 1)]
+}
+
+/// Values sorted with their weights (non-negative; all 1 when `weights` is `None` or does
+/// not match), and the cumulative weight at each.
+struct Weighted {
+    values: Vec<f64>,
+    cumulative: Vec<f64>,
+}
+
+impl Weighted {
+    fn new(t: impl Iterator<Item = (f64, f64)>) -> Self {
+        let mut pairs: Vec<(f64, f64)> = t.collect();
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut acc = 0.0;
+        let cumulative = pairs
+            .iter()
+            .map(|&(_, w)| {
+                acc += if w.is_finite() && w > 0.0 { w } else { 0.0 };
+                acc
+            })
+            .collect();
+        Self {
+            values: pairs.into_iter().map(|(v, _)| v).collect(),
+            cumulative,
+        }
+    }
+
+    /// The smallest value whose cumulative weight reaches `q` of the total (nearest rank
+    /// without weights).
+    fn quantile(&self, q: f64) -> f64 {
+        let total = self.cumulative.last().copied().unwrap_or(0.0);
+        if total.is_nan() || total <= 0.0 {
+            return quantile(&self.values, q);
+        }
+        let k = self.cumulative.partition_point(|&c| c < q * total);
+        self.values[k.min(self.values.len() - 1)]
+    }
 }
 
 /// `a + (b − a)·t` without overflow for any finite `a`, `b` and `t` in `[0, 1]`.
@@ -127,10 +179,11 @@ impl Ramp<'_> {
 /// `[lo, hi, top]` of a ramp over sorted `t` (from [`RAMP_LO_QUANTILE`] to
 /// [`RAMP_HI_QUANTILE`], up to just past the maximum), or an error when the maximum is the
 /// largest finite number. Constant data get a narrow band around the value.
-fn ramp_range(sorted: &[f64]) -> anyhow::Result<[f64; 3]> {
+fn ramp_range(w: &Weighted) -> anyhow::Result<[f64; 3]> {
+    let sorted = &w.values;
     let (min, max) = (sorted[0], sorted[sorted.len() - 1]);
-    let mut lo = quantile(sorted, RAMP_LO_QUANTILE);
-    let mut hi = quantile(sorted, RAMP_HI_QUANTILE);
+    let mut lo = w.quantile(RAMP_LO_QUANTILE);
+    let mut hi = quantile(sorted, RAMP_HI_QUANTILE).max(w.quantile(RAMP_HI_QUANTILE));
     if hi <= lo {
         hi = max;
     }
@@ -163,14 +216,16 @@ fn ramp_range(sorted: &[f64]) -> anyhow::Result<[f64; 3]> {
     Ok([lo, hi, top])
 }
 
-/// The default transfer function (module doc) for the mapped values `t`: `diverging` for a
-/// symmetric-log mapping; `scale` overrides the density scale, `diagonal` is the world box's.
+/// The default transfer function (module doc) for the mapped values `t` with their volume
+/// `weights` (`None`: equal weights): `diverging` for a symmetric-log mapping; `scale`
+/// overrides the density scale, `diagonal` is the world box's.
 ///
 /// # Errors
 /// When there are no values, or they reach the largest finite number (no finite band can
 /// hold the maximum).
 pub fn default_transfer(
     t: &[f64],
+    weights: Option<&[f64]>,
     diverging: bool,
     diagonal: f64,
     scale: Option<f64>,
@@ -183,17 +238,13 @@ pub fn default_transfer(
         ColorMode::Mixture => MIXTURE_BANDS,
         ColorMode::Constant => CONSTANT_BANDS,
     };
-    let mut sorted = t.to_vec();
-    sorted.sort_by(f64::total_cmp);
+    let weights = weights.filter(|w| w.len() == t.len());
+    let weight = |k: usize| weights.map_or(1.0, |w| w[k]);
+    let pairs = || t.iter().enumerate().map(|(k, &v)| (v, weight(k)));
     let mut bands = Vec::new();
-    let negatives: Vec<f64> = sorted
-        .iter()
-        .rev()
-        .filter(|&&v| v < 0.0)
-        .map(|v| -v)
-        .collect();
-    let positives: Vec<f64> = sorted.iter().copied().filter(|&v| v > 0.0).collect();
-    if diverging && !negatives.is_empty() && !positives.is_empty() {
+    let negatives = Weighted::new(pairs().filter(|p| p.0 < 0.0).map(|(v, w)| (-v, w)));
+    let positives = Weighted::new(pairs().filter(|p| p.0 > 0.0));
+    if diverging && !negatives.values.is_empty() && !positives.values.is_empty() {
         // Negative side: the ramp over |t|, mirrored to increasing t.
         let [lo, hi, top] = ramp_range(&negatives)?;
         let ramp = Ramp {
@@ -226,7 +277,7 @@ pub fn default_transfer(
             .bands(n, mode),
         );
     } else {
-        let [lo, hi, top] = ramp_range(&sorted)?;
+        let [lo, hi, top] = ramp_range(&Weighted::new(pairs()))?;
         bands = Ramp {
             lo,
             hi,
@@ -235,8 +286,36 @@ pub fn default_transfer(
         }
         .bands(n, mode);
     }
-    let scale = scale.unwrap_or(8.0 / diagonal.max(1e-12));
+    let scale = scale.unwrap_or_else(|| exposure(&bands, t, weights, diagonal.max(1e-12)));
     TransferFunction::new(bands, scale, mode).map_err(|e| anyhow::anyhow!(band_message(&e)))
+}
+
+/// The density scale of the module doc.
+fn exposure(bands: &[Band], t: &[f64], weights: Option<&[f64]>, diagonal: f64) -> f64 {
+    let base = 8.0 / diagonal;
+    let density = |v: f64| {
+        bands
+            .iter()
+            .find(|b| b.range[0] <= v && v < b.range[1])
+            .map_or(0.0, |b| {
+                let s = (v - b.range[0]) / (b.range[1] - b.range[0]);
+                b.density[0] + (b.density[1] - b.density[0]) * s
+            })
+    };
+    let (mut sum, mut total) = (0.0, 0.0);
+    for (k, &v) in t.iter().enumerate() {
+        let w = weights.map_or(1.0, |w| w[k]);
+        if w.is_finite() && w > 0.0 {
+            sum += w * density(v);
+            total += w;
+        }
+    }
+    let mean = if total > 0.0 { sum / total } else { 0.0 };
+    if mean <= 0.0 || !mean.is_finite() {
+        return base;
+    }
+    let wanted = MEAN_OPTICAL_DEPTH / (mean * diagonal / 3f64.sqrt());
+    wanted.clamp(base, base * MAX_EXPOSURE_BOOST)
 }
 
 /// A transfer-function error in the scene file's terms. The scene's own checks catch every
@@ -262,7 +341,7 @@ mod tests {
     fn one_extreme_value_does_not_stretch_the_ramp() {
         let mut t: Vec<f64> = (0..1000).map(|i| f64::from(i) / 100.0).collect();
         t.push(1e6);
-        let tf = default_transfer(&t, false, 1.0, None, ColorMode::Constant).unwrap();
+        let tf = default_transfer(&t, None, false, 1.0, None, ColorMode::Constant).unwrap();
         let b = tf.bands();
         assert_eq!(b.len(), CONSTANT_BANDS + 1);
         assert!((b[0].range[0] - 5.0).abs() < 0.02, "{:?}", b[0]);
@@ -278,9 +357,24 @@ mod tests {
     }
 
     #[test]
+    fn quantiles_are_weighted_by_volume() {
+        // 90 samples crowd at 0..0.9 in a tiny volume, 10 spread over the rest at 1..10.
+        let t: Vec<f64> = (0..90)
+            .map(|i| f64::from(i) / 100.0)
+            .chain((1..=10).map(f64::from))
+            .collect();
+        let w: Vec<f64> = (0..100).map(|i| if i < 90 { 0.001 } else { 1.0 }).collect();
+        let plain = default_transfer(&t, None, false, 1.0, None, ColorMode::Mixture).unwrap();
+        let weighted =
+            default_transfer(&t, Some(&w), false, 1.0, None, ColorMode::Mixture).unwrap();
+        assert!(plain.bands()[0].range[0] < 1.0);
+        assert_eq!(weighted.bands()[0].range[0], 5.0);
+    }
+
+    #[test]
     fn signed_values_get_two_ramps_transparent_near_zero() {
         let t: Vec<f64> = (-500..=500).map(|i| f64::from(i) / 100.0).collect();
-        let tf = default_transfer(&t, true, 1.0, None, ColorMode::Mixture).unwrap();
+        let tf = default_transfer(&t, None, true, 1.0, None, ColorMode::Mixture).unwrap();
         assert!(tf.band_index(0.0).is_none());
         let (neg, pos) = (tf.band_index(-4.5).unwrap(), tf.band_index(4.5).unwrap());
         let (bn, bp) = (&tf.bands()[neg], &tf.bands()[pos]);

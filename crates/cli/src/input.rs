@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use tetcloud_gradient::Estimator;
-use tetcloud_io::{load_csv, CsvOptions, PointCloud};
+use tetcloud_io::{load_csv, CsvOptions, PointCloud, ValueColumn};
 
 /// Where the samples come from.
 #[derive(Args, Debug, Clone)]
@@ -14,7 +14,9 @@ pub struct InputArgs {
     /// Input point cloud: CSV with a header row (comma, semicolon, tab or whitespace).
     #[arg(value_name = "INPUT")]
     pub path: PathBuf,
-    /// Value column (default: the first column that is not a coordinate).
+    /// Value column (default: the first column that is not a coordinate). `render` and
+    /// `info` take `dtfe` for the density of the points themselves (also the default for a
+    /// file with coordinates only).
     #[arg(long, value_name = "COLUMN")]
     pub value: Option<String>,
     /// x column (default: `x`, any case, or a name starting `x_`).
@@ -39,11 +41,25 @@ pub struct InputArgs {
 /// # Errors
 /// The loader's error, which names the file, line, column and text.
 pub fn load_points(args: &InputArgs) -> anyhow::Result<PointCloud> {
+    load_points_with(args, ValueColumn::Required)
+}
+
+/// [`load_points`] with the value column required, optional or ignored (`--value dtfe`,
+/// whose values are not read).
+///
+/// # Errors
+/// As [`load_points`].
+pub fn load_points_with(args: &InputArgs, value_column: ValueColumn) -> anyhow::Result<PointCloud> {
+    let value = match value_column {
+        ValueColumn::Ignored => None,
+        _ => args.value.clone(),
+    };
     let opts = CsvOptions {
+        value_column,
         x: args.x.clone(),
         y: args.y.clone(),
         z: args.z.clone(),
-        value: args.value.clone(),
+        value,
         skip_invalid: args.skip_invalid,
         merge_tolerance: args.merge_tolerance,
         ..CsvOptions::default()
@@ -59,11 +75,15 @@ pub fn load_points(args: &InputArgs) -> anyhow::Result<PointCloud> {
             eprintln!("  {m}");
         }
     }
+    let column = if cloud.value_name.is_empty() {
+        "no value column".to_string()
+    } else {
+        format!("value column \"{}\"", cloud.value_name)
+    };
     eprintln!(
-        "loaded {} points from {} (value column \"{}\"); merged {} duplicate rows",
+        "loaded {} points from {} ({column}); merged {} duplicate rows",
         cloud.points.len(),
         args.path.display(),
-        cloud.value_name,
         cloud.merged_duplicates
     );
     Ok(cloud)

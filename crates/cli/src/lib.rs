@@ -5,13 +5,17 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod annotations;
 mod contour_cmd;
+pub mod coverage;
 pub mod defaults;
 pub mod dtfe;
 pub mod input;
 pub mod mapping;
 pub mod memory;
 mod mesh_cmd;
+mod orbit;
+pub mod prepare;
 pub mod progress;
 mod render_cmd;
 pub mod scene;

@@ -23,7 +23,12 @@
 //! non-zero magnitudes `|v|` (a low quantile rather than the minimum, so that a few tiny
 //! values do not make ordinary data look logarithmic):
 //!
-//! * span ≤ [`DECADES_FOR_LOG`] (3 decades): **linear**;
+//! * span ≤ [`DECADES_FOR_LOG`] (3 decades), or an upper half spanning at most
+//!   [`UPPER_DECADES_FOR_LOG`] (2 decades, `max|v| ≤ 100·median|v|`): **linear**. The second
+//!   test keeps fields with a long *lower* tail linear — a Gaussian bump such as the torus test
+//!   field spans 7 decades down to its far corners, but its bright half is linear in look;
+//!   a log scale is for a heavy *upper* tail (densities with a median in the tens and peaks
+//!   at 1e9), where a linear ramp leaves everything but the peaks transparent;
 //! * otherwise, no negative values: **log**, `t = log10(max(v, floor))` with `floor` one
 //!   decade below the smallest positive value, so zeros sit below every band (transparent);
 //! * otherwise (signed and heavy-tailed): **symmetric log**,
@@ -33,8 +38,10 @@ use anyhow::bail;
 use clap::ValueEnum;
 use serde::Deserialize;
 
-/// Above this many decades of spread the automatic choice leaves the linear mapping.
+/// Above this many decades of spread the automatic choice leaves the linear mapping…
 pub const DECADES_FOR_LOG: f64 = 3.0;
+/// … when the upper half (median to maximum magnitude) also spans more than this.
+pub const UPPER_DECADES_FOR_LOG: f64 = 2.0;
 
 /// The mapping asked for on the command line (`--scale-values`) or in a scene file
 /// (`[cloud] map`).
@@ -62,9 +69,10 @@ impl MapName {
 }
 
 /// A monotone map from data values `v` to the renderer's field `t`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum ValueMap {
     /// `t = v`.
+    #[default]
     Linear,
     /// `t = log10(max(v, floor))`.
     Log {
@@ -150,6 +158,8 @@ pub struct Spread {
     pub q05_magnitude: Option<f64>,
     /// `log10(max|v| / q05_magnitude)`; 0 when every value is zero.
     pub decades: f64,
+    /// `log10(max|v| / median of the non-zero |v|)`; 0 when every value is zero.
+    pub upper_decades: f64,
 }
 
 impl Spread {
@@ -169,21 +179,23 @@ impl Spread {
                 magnitudes.push(v.abs());
             }
         }
-        let q05 = if magnitudes.is_empty() {
-            None
+        let (q05, median) = if magnitudes.is_empty() {
+            (None, None)
         } else {
-            let k = (magnitudes.len() - 1) / 20;
-            let (_, q, _) = magnitudes.select_nth_unstable_by(k, f64::total_cmp);
-            Some(*q)
+            magnitudes.sort_unstable_by(f64::total_cmp);
+            let n = magnitudes.len() - 1;
+            (Some(magnitudes[n / 20]), Some(magnitudes[n / 2]))
         };
         let top = min.abs().max(max.abs());
         let decades = q05.map_or(0.0, |q| (top / q).log10().max(0.0));
+        let upper_decades = median.map_or(0.0, |q| (top / q).log10().max(0.0));
         Self {
             min,
             max,
             min_positive,
             q05_magnitude: q05,
             decades,
+            upper_decades,
         }
     }
 }
@@ -238,10 +250,21 @@ pub fn choose(values: &[f64], requested: Option<MapName>, source: &str) -> anyho
             ValueMap::Linear,
             format!("the values span {span}, at most {DECADES_FOR_LOG}"),
         )
+    } else if s.upper_decades <= UPPER_DECADES_FOR_LOG {
+        (
+            ValueMap::Linear,
+            format!(
+                "the values span {span}, but their upper half only {:.1} (no heavy upper tail)",
+                s.upper_decades
+            ),
+        )
     } else if s.min >= 0.0 {
         (
             log_map(&s)?,
-            format!("the values are non-negative and span {span}, more than {DECADES_FOR_LOG}"),
+            format!(
+                "the values are non-negative and span {span}, more than {DECADES_FOR_LOG}, {:.1} of them above the median",
+                s.upper_decades
+            ),
         )
     } else {
         (
@@ -302,6 +325,17 @@ mod tests {
             .map(|i| -0.8 + 7.2 * f64::from(i) / 999.0)
             .collect();
         assert_eq!(choose(&mags, None, "").unwrap().map, ValueMap::Linear);
+    }
+
+    #[test]
+    fn a_long_lower_tail_stays_linear() {
+        // exp(-x²) sampled on a line: down to 1e-7, median ~0.03.
+        let v: Vec<f64> = (0..1000)
+            .map(|i| (-(4.0 * f64::from(i) / 999.0).powi(2)).exp())
+            .collect();
+        let c = choose(&v, None, "").unwrap();
+        assert_eq!(c.map, ValueMap::Linear, "{}", c.reason);
+        assert!(c.reason.contains("no heavy upper tail"), "{}", c.reason);
     }
 
     #[test]

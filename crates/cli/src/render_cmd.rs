@@ -13,8 +13,17 @@
 //! Contour surfaces are shaded with the vertex gradients of `--gradient` (computed only when
 //! the scene has contours; `gradients:` in `--timings`). Without `[[light]]` they are lit by a
 //! white head light shining along the view direction.
+//!
+//! The steps around the frame live in their own modules: [`crate::prepare`] (load, shape,
+//! tetrahedralize, DTFE), [`crate::mapping`] (the value mapping), [`crate::annotations`]
+//! (legend and axes on the PNG), [`crate::coverage`] (the warning for an empty frame) and
+//! [`crate::orbit`] (turntables).
 
-use crate::{memory, scene};
+use crate::annotations::{self, Describe};
+use crate::mapping::{self, MapName, ValueMap};
+use crate::prepare::{prepare, Prepared};
+use crate::shape::ShapeArgs;
+use crate::{coverage, memory, scene};
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -22,20 +31,34 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use tetcloud_geom::DVec3;
+use tetcloud_annotate::Annotations;
 use tetcloud_order::{PowerSort, SortDirection, View};
 use tetcloud_render::{
-    render_appearance, Appearance, ClipPlane, Contour, Image, Light, Projection, RenderOptions,
-    Surfaces, Transparency,
+    render_appearance, Appearance, Camera, ClipPlane, Contour, Image, Light, Projection,
+    RenderOptions, Rendered, Surfaces, Transparency,
 };
 
-use crate::input::{check_output_extension, load_points, GradientArg, InputArgs};
+use crate::input::{check_output_extension, GradientArg, InputArgs};
 
 /// Arguments of `tetcloud render`.
 #[derive(Args, Debug)]
 pub struct RenderArgs {
     #[command(flatten)]
     pub input: InputArgs,
+    #[command(flatten)]
+    pub shape: ShapeArgs,
+    /// How values map to the transfer function: `linear`, `log` (positive values spanning
+    /// decades) or `symlog` (signed ones). Default: the scene's `[cloud] map`, else chosen
+    /// from the data (log when positive values span more than 3 decades).
+    #[arg(long, value_enum, value_name = "MAPPING")]
+    pub scale_values: Option<MapName>,
+    /// Leave the legend, the labelled box and the triad off the PNG (the EXR never has them).
+    #[arg(long)]
+    pub no_annotations: bool,
+    /// Render N frames around the data's vertical axis: numbered PNGs (`OUT_000.png`, ...)
+    /// and an animated `OUT.gif`, reusing the mesh and the order setup.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(2..=3600))]
+    pub orbit: Option<u32>,
     /// Scene file (TOML): camera, cloud bands, contours, lights, clip planes, background.
     /// Without it the camera frames the data and the transfer function is built from the
     /// value distribution.
@@ -101,6 +124,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     if args.output.is_none() && args.exr.is_none() {
         anyhow::bail!("nothing to write: give -o OUT.png and/or --exr OUT.exr");
     }
+    if args.orbit.is_some() && (args.output.is_none() || args.exr.is_some()) {
+        anyhow::bail!(
+            "--orbit writes numbered PNGs and a GIF named after -o OUT.png; give -o and no --exr"
+        );
+    }
     for (p, ext) in [(&args.output, "png"), (&args.exr, "exr")] {
         if let Some(p) = p {
             check_output_extension(p, &[ext])?;
@@ -139,12 +167,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
 
 /// The scene's contours, lights and clip planes as the renderer takes them; caps are coloured
 /// over the data's value range.
-fn surfaces(scene: &scene::Scene, values: &[f64]) -> anyhow::Result<Surfaces> {
+fn surfaces(scene: &scene::Scene, values: &[f64], map: &ValueMap) -> anyhow::Result<Surfaces> {
     let contours = scene
         .contours
         .iter()
         .map(|c| Contour {
-            value: c.value,
+            value: map.forward(c.value),
             color: c.color,
             transparency: match c.surface {
                 scene::SurfaceKind::Opacity(a) => Transparency::Opacity(a),
@@ -182,46 +210,140 @@ fn surfaces(scene: &scene::Scene, values: &[f64]) -> anyhow::Result<Surfaces> {
     Surfaces::new(contours, lights, clips, range).context("invalid contours, lights or clip planes")
 }
 
+/// Everything a frame needs besides the camera.
+pub(crate) struct FrameSetup<'a> {
+    pub prepared: &'a Prepared,
+    /// The renderer's values (mapped).
+    pub mapped: &'a [f64],
+    pub sorter: &'a PowerSort<'a>,
+    pub look: Appearance<'a>,
+    pub options: RenderOptions,
+}
+
+/// One frame for `cam`: the visibility order and the render; returns the output and the
+/// order's and the whole frame's seconds.
+pub(crate) fn render_frame(
+    setup: &FrameSetup<'_>,
+    cam: &Camera,
+    progress: Option<&dyn tetcloud_render::Progress>,
+) -> anyhow::Result<(Rendered, f64, f64)> {
+    let frame_start = Instant::now();
+    let view = match cam.projection() {
+        Projection::Perspective { .. } => View::perspective(cam.eye()),
+        Projection::Orthographic { .. } => View::orthographic(cam.forward()),
+    }
+    .context("invalid view for the visibility order")?;
+    let order = setup
+        .sorter
+        .order(&view, SortDirection::FrontToBack)
+        .context("cannot order the cells for this view")?;
+    let order_s = frame_start.elapsed().as_secs_f64();
+    let out = render_appearance(
+        &setup.prepared.mesh,
+        setup.mapped,
+        &order.cells,
+        cam,
+        &setup.look,
+        &setup.options,
+        progress,
+    )
+    .context("cannot render")?;
+    Ok((out, order_s, frame_start.elapsed().as_secs_f64()))
+}
+
+/// The value mapping: `--scale-values`, else the scene's `[cloud] map`, else automatic.
+fn choose_mapping(
+    args: &RenderArgs,
+    scene_file: &scene::SceneFile,
+    values: &[f64],
+) -> anyhow::Result<mapping::Choice> {
+    let (requested, source) = match (args.scale_values, scene_file.map_name()) {
+        (Some(m), _) => (Some(m), "--scale-values"),
+        (None, Some(m)) => (Some(m), "[cloud] map of the scene file"),
+        (None, None) => (None, ""),
+    };
+    mapping::choose(values, requested, source)
+}
+
+/// What would make a transparent frame show more, for the coverage warning.
+fn transfer_fix(choice: &mapping::Choice, values: &[f64]) -> String {
+    let spread = mapping::Spread::of(values);
+    match choice.map {
+        ValueMap::Linear if spread.decades > mapping::DECADES_FOR_LOG => format!(
+            "the values span {:.1} decades: --scale-values {} (or leave --scale-values out to choose automatically)",
+            spread.decades,
+            if spread.min < 0.0 { "symlog" } else { "log" }
+        ),
+        _ => "give [[cloud.band]] ranges over the values that matter in a scene file".into(),
+    }
+}
+
 fn run_in_pool(
     args: &RenderArgs,
     scene_file: &scene::SceneFile,
     samples: u32,
 ) -> anyhow::Result<()> {
-    let t = Instant::now();
-    let cloud = load_points(&args.input)?;
-    let load_s = t.elapsed().as_secs_f64();
+    let prepared = prepare(&args.input, &args.shape)?;
+    let values = &prepared.values;
+    let choice = choose_mapping(args, scene_file, values)?;
+    eprintln!("{}", choice.reason);
+    let map = choice.map;
+    let mapped = map.apply(values);
 
-    let t = Instant::now();
-    let tri = tetcloud_delaunay::triangulate(cloud.points.clone())
-        .with_context(|| format!("cannot tetrahedralize {}", args.input.path.display()))?;
-    let values: Vec<f64> = tri
-        .input_index
-        .iter()
-        .map(|&i| cloud.values[i as usize])
-        .collect();
-    let mesh = tri.mesh;
-    let tet_s = t.elapsed().as_secs_f64();
-
-    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-    for &p in &mesh.points {
-        lo = lo.min(p);
-        hi = hi.max(p);
+    let data = scene::DataSummary {
+        lo: prepared.world_lo,
+        hi: prepared.world_hi,
+        values,
+    };
+    let annotate = !args.no_annotations && args.output.is_some();
+    let mut framing = scene::Framing::default();
+    if annotate {
+        framing.margin = annotations::ANNOTATED_MARGIN;
     }
+    let context = || match &args.scene {
+        Some(p) => format!("in scene file {}", p.display()),
+        None => "in the default scene".to_string(),
+    };
+    let weights = crate::prepare::vertex_volumes(&prepared.mesh);
     let mut scene = scene_file
-        .resolve(&scene::DataSummary {
-            lo,
-            hi,
-            values: &values,
-        })
-        .with_context(|| match &args.scene {
-            Some(p) => format!("in scene file {}", p.display()),
-            None => "in the default scene".to_string(),
-        })?;
+        .resolve_with(
+            &data,
+            &scene::Defaults {
+                map,
+                framing,
+                weights: Some(&weights),
+            },
+        )
+        .with_context(context)?;
     scene.samples = samples;
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }
-    let surfaces = surfaces(&scene, &values)?;
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let describe = Describe {
+        title: &prepared.value_name,
+        transfer: &scene.transfer,
+        map: &map,
+        values: [lo, hi],
+        contours: &scene.contours,
+        data_lo: prepared.data_lo,
+        data_hi: prepared.data_hi,
+        factors: prepared.shape.factors,
+        names: &prepared.names,
+    };
+    let spec = annotate.then(|| annotations::describe(&describe));
+    if let Some(legend) = spec.as_ref().and_then(|s| s.legend.as_ref()) {
+        // Keep the legend's strip free (when the scene leaves the camera to the defaults).
+        framing.reserve_right = annotations::legend_reserve(&scene.camera, legend);
+        scene.camera = scene_file
+            .resolve_camera(&data, &framing)
+            .with_context(context)?;
+    }
+    let surfaces = surfaces(&scene, &mapped, &map)?;
 
     // Vertex gradients give the contours their normals; only contours need them.
     let t = Instant::now();
@@ -229,30 +351,56 @@ fn run_in_pool(
         None
     } else {
         Some(
-            tetcloud_gradient::vertex_gradients(&mesh, &values, args.gradient.into())
+            tetcloud_gradient::vertex_gradients(&prepared.mesh, &mapped, args.gradient.into())
                 .context("cannot estimate the vertex gradients for the contour normals")?,
         )
     };
     let gradients_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let sorter = PowerSort::new(&mesh).context("cannot prepare the visibility order")?;
+    let sorter = PowerSort::new(&prepared.mesh).context("cannot prepare the visibility order")?;
     let order_setup_s = t.elapsed().as_secs_f64();
 
-    // ---- the frame
-    let frame_start = Instant::now();
-    let cam = &scene.camera;
-    let view = match cam.projection() {
-        Projection::Perspective { .. } => View::perspective(cam.eye()),
-        Projection::Orthographic { .. } => View::orthographic(cam.forward()),
+    let setup = FrameSetup {
+        prepared: &prepared,
+        mapped: &mapped,
+        sorter: &sorter,
+        look: Appearance {
+            transfer: &scene.transfer,
+            surfaces: &surfaces,
+            gradients: gradients.as_deref(),
+        },
+        options: RenderOptions {
+            fast: args.fast,
+            samples: scene.samples,
+            ..RenderOptions::default()
+        },
+    };
+    let hints = coverage::Hints {
+        world_lo: prepared.world_lo,
+        world_hi: prepared.world_hi,
+        transfer_fix: &transfer_fix(&choice, values),
+        density_scale: scene.transfer.density_scale(),
+    };
+    if let Some(n) = args.orbit {
+        let out = args.output.as_deref().context("--orbit needs -o")?;
+        return crate::orbit::run(
+            &crate::orbit::Orbit {
+                frames: n,
+                output: out,
+                timings: args.timings,
+            },
+            &setup,
+            &scene,
+            spec.as_ref(),
+            &hints,
+        );
     }
-    .context("invalid view for the visibility order")?;
-    let order = sorter
-        .order(&view, SortDirection::FrontToBack)
-        .context("cannot order the cells for this view")?;
-    let order_s = frame_start.elapsed().as_secs_f64();
+
+    // ---- the frame
+    let cam = &scene.camera;
     let pixels = u64::from(cam.width()) * u64::from(cam.height()) * u64::from(scene.samples).pow(2);
-    let big = mesh.num_tets() >= 200_000 || pixels >= 4_000_000;
+    let big = prepared.mesh.num_tets() >= 200_000 || pixels >= 4_000_000;
     let bar = if big {
         ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr())
     } else {
@@ -266,33 +414,46 @@ fn run_in_pool(
     let (fine_w, fine_h) = (cam.width() * scene.samples, cam.height() * scene.samples);
     bar.set_length(u64::from(fine_w.div_ceil(ts) * fine_h.div_ceil(ts)));
     let progress = TileBar(bar);
-    let look = Appearance {
-        transfer: &scene.transfer,
-        surfaces: &surfaces,
-        gradients: gradients.as_deref(),
-    };
-    let out = render_appearance(
-        &mesh,
-        &values,
-        &order.cells,
-        cam,
-        &look,
-        &RenderOptions {
-            fast: args.fast,
-            samples: scene.samples,
-            ..RenderOptions::default()
-        },
-        Some(&progress),
-    )
-    .context("cannot render")?;
+    let (out, order_s, frame_s) = render_frame(&setup, cam, Some(&progress))?;
     progress.0.finish_and_clear();
-    let frame_s = frame_start.elapsed().as_secs_f64();
+    if let Some(w) = coverage::check(&out.image, &out.stats, cam, &hints) {
+        eprintln!("warning: {w}");
+    }
 
     let t = Instant::now();
-    write_outputs(args, &out.image, &scene.background)?;
+    write_outputs(args, &out.image, &scene, spec.as_ref())?;
     let write_s = t.elapsed().as_secs_f64();
 
-    let st = out.stats;
+    report_frame(&out, &scene, &surfaces);
+    if args.timings {
+        // The `render:` line comes first: it is the one benchmarks parse.
+        let st = &out.stats;
+        println!("render: {frame_s:.6} s");
+        println!("  order: {order_s:.6} s");
+        println!("  project+cull+bin: {:.6} s", st.setup_seconds);
+        println!("  rasterize+integrate+composite: {:.6} s", st.tiles_seconds);
+        println!(
+            "  fragments/s: {:.3e}",
+            st.fragments as f64 / st.tiles_seconds.max(1e-12)
+        );
+        println!(
+            "  ns/fragment: {:.2}",
+            st.tiles_seconds * 1e9 / (st.fragments.max(1) as f64)
+        );
+        println!("load: {:.6} s", prepared.load_s);
+        println!("tetrahedralize: {:.6} s", prepared.tet_s);
+        println!("order setup: {order_setup_s:.6} s");
+        if gradients.is_some() {
+            println!("gradients: {gradients_s:.6} s");
+        }
+        println!("write: {write_s:.6} s");
+    }
+    Ok(())
+}
+
+/// The one-line summary of a frame's counters.
+pub(crate) fn report_frame(out: &Rendered, scene: &scene::Scene, surfaces: &Surfaces) {
+    let st = &out.stats;
     let clipped = if surfaces.clips().is_empty() {
         String::new()
     } else {
@@ -314,39 +475,48 @@ fn run_in_pool(
         st.culled_transparent,
         st.culled_outside,
         st.fragments,
-        cam.width(),
-        cam.height()
+        scene.camera.width(),
+        scene.camera.height()
     );
-    if args.timings {
-        // The `render:` line comes first: it is the one benchmarks parse.
-        println!("render: {frame_s:.6} s");
-        println!("  order: {order_s:.6} s");
-        println!("  project+cull+bin: {:.6} s", st.setup_seconds);
-        println!("  rasterize+integrate+composite: {:.6} s", st.tiles_seconds);
-        println!(
-            "  fragments/s: {:.3e}",
-            st.fragments as f64 / st.tiles_seconds.max(1e-12)
-        );
-        println!("load: {load_s:.6} s");
-        println!("tetrahedralize: {tet_s:.6} s");
-        println!("order setup: {order_setup_s:.6} s");
-        if gradients.is_some() {
-            println!("gradients: {gradients_s:.6} s");
-        }
-        println!("write: {write_s:.6} s");
+}
+
+/// The frame over the background as sRGB pixels, annotated unless `spec` is `None`.
+pub(crate) fn png_pixels(
+    image: &Image,
+    scene: &scene::Scene,
+    camera: &Camera,
+    spec: Option<&Annotations>,
+) -> image::RgbImage {
+    let rgb = image.to_srgb8(&scene.background);
+    match spec {
+        Some(spec) => annotations::draw(rgb, camera, spec),
+        None => image::RgbImage::from_raw(image.width(), image.height(), rgb)
+            .unwrap_or_else(|| image::RgbImage::new(image.width(), image.height())),
     }
-    Ok(())
+}
+
+/// PNG bytes of sRGB pixels.
+///
+/// # Errors
+/// When the encoder fails.
+pub(crate) fn encode_png(rgb: &image::RgbImage) -> anyhow::Result<Vec<u8>> {
+    let mut buf = std::io::Cursor::new(Vec::new());
+    rgb.write_to(&mut buf, image::ImageFormat::Png)
+        .context("cannot encode the PNG")?;
+    Ok(buf.into_inner())
 }
 
 /// Encodes every requested output, then writes them all or none.
 fn write_outputs(
     args: &RenderArgs,
     image: &Image,
-    bg: &tetcloud_render::Background,
+    scene: &scene::Scene,
+    spec: Option<&Annotations>,
 ) -> anyhow::Result<()> {
     let mut files: Vec<(&Path, Vec<u8>)> = Vec::new();
     if let Some(p) = &args.output {
-        files.push((p, image.to_png_bytes(bg).context("cannot encode the PNG")?));
+        let rgb = png_pixels(image, scene, &scene.camera, spec);
+        files.push((p, encode_png(&rgb)?));
     }
     if let Some(p) = &args.exr {
         files.push((p, image.to_exr_bytes().context("cannot encode the EXR")?));

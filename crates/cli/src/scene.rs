@@ -224,6 +224,18 @@ impl Default for Framing {
     }
 }
 
+/// What the data-dependent defaults depend on besides the [`DataSummary`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Defaults<'a> {
+    /// How values are mapped for the renderer.
+    pub map: ValueMap,
+    /// How the default camera frames the data.
+    pub framing: Framing,
+    /// Per-value weights for the default transfer function's quantiles (the volume each
+    /// vertex stands for); `None`: equal weights.
+    pub weights: Option<&'a [f64]>,
+}
+
 /// How a contour surface lets light through (DESIGN.md "Contour surfaces").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SurfaceKind {
@@ -405,7 +417,7 @@ impl SceneFile {
                     hi: DVec3::ONE,
                     values: &[],
                 },
-                &ValueMap::Linear,
+                &Defaults::default(),
             )?;
         }
         self.resolve_background()?;
@@ -427,22 +439,22 @@ impl SceneFile {
     /// # Errors
     /// The first invalid value, naming its key and what was expected.
     pub fn resolve(&self, data: &DataSummary<'_>) -> anyhow::Result<Scene> {
-        self.resolve_with(data, &ValueMap::Linear, &Framing::default())
+        self.resolve_with(data, &Defaults::default())
     }
 
-    /// [`SceneFile::resolve`] with values mapped by `map` (band ranges are mapped too; the
-    /// data's values stay in data units) and the default camera framed by `framing`.
+    /// [`SceneFile::resolve`] with values mapped by `defaults.map` (band ranges are mapped
+    /// too; the data's values stay in data units), the default camera framed by
+    /// `defaults.framing` and the default bands' quantiles weighted by `defaults.weights`.
     ///
     /// # Errors
     /// The first invalid value, naming its key and what was expected.
     pub fn resolve_with(
         &self,
         data: &DataSummary<'_>,
-        map: &ValueMap,
-        framing: &Framing,
+        defaults: &Defaults<'_>,
     ) -> anyhow::Result<Scene> {
-        let camera = self.resolve_camera(data, framing)?;
-        let transfer = self.resolve_transfer(data, map)?;
+        let camera = self.resolve_camera(data, &defaults.framing)?;
+        let transfer = self.resolve_transfer(data, defaults)?;
         let background = self.resolve_background()?;
         let (contours, lights, clips) = self.resolve_surfaces()?;
         let samples = self.samples()?;
@@ -577,8 +589,9 @@ impl SceneFile {
     fn resolve_transfer(
         &self,
         data: &DataSummary<'_>,
-        map: &ValueMap,
+        defaults: &Defaults<'_>,
     ) -> anyhow::Result<TransferFunction> {
+        let map = &defaults.map;
         let cloud = self.cloud.as_ref();
         let scale = match cloud.and_then(|c| c.density_scale) {
             Some(s) => Some(non_negative("cloud.density_scale", s)?),
@@ -588,6 +601,7 @@ impl SceneFile {
         let Some(bands) = cloud.and_then(|c| c.band.as_ref()) else {
             return default_transfer(
                 &map.apply(data.values),
+                defaults.weights,
                 matches!(map, ValueMap::SymLog { .. }),
                 (data.hi - data.lo).length(),
                 scale,

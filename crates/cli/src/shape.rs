@@ -8,8 +8,10 @@
 //! **before** the tetrahedralization: the mesh, the camera, the density scale and every length
 //! along a ray live in the shown (world) space, and the annotations undo the factors for their
 //! labels (`tetcloud_annotate::Axes::from_data`), so ticks are in data units. `data'` is the
-//! data itself, except that `--geo` unwraps longitudes to within 180° of their circular mean
-//! (data crossing the antimeridian stays in one piece; its labels may then read past ±180).
+//! data itself, except that `--geo` brings longitudes into one 360° range: `[−180, 180)`,
+//! unless the data leaves a gap of at least [`LON_GAP_DEGREES`] elsewhere, then the range
+//! starts past the largest gap (so data crossing the antimeridian stays in one piece; its
+//! labels then read past 180).
 //!
 //! * **`--geo`** reads x as longitude and y as latitude in degrees and maps them to local
 //!   kilometres by the equirectangular projection at the mean latitude `φ0` on a sphere of the
@@ -41,6 +43,9 @@ use crate::mapping::short;
 pub const ASPECT_LIMIT: f64 = 10.0;
 /// A rescaled box is at most this many times longer than wide.
 pub const ASPECT_TARGET: f64 = 3.0;
+/// A gap in longitude at least this wide (and wider than the one across ±180°) is where a
+/// regional data set's longitudes are cut.
+pub const LON_GAP_DEGREES: f64 = 60.0;
 /// The mean Earth radius, km (IUGG).
 pub const EARTH_RADIUS_KM: f64 = 6371.0088;
 
@@ -83,7 +88,7 @@ fn parse_scale(s: &str) -> Result<[f64; 3], String> {
 /// Longitude/latitude to local kilometres.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Geo {
-    /// The longitude the others are unwrapped around (circular mean), degrees.
+    /// The lowest longitude of the unwrapped range `[lon0, lon0 + 360)`, degrees.
     pub lon0: f64,
     /// The latitude of the projection (mean), degrees.
     pub lat0: f64,
@@ -95,7 +100,8 @@ impl Geo {
     /// # Errors
     /// A latitude outside `[−90, 90]` or a longitude outside `[−360, 360]`.
     pub fn fit(lon_lat: impl Iterator<Item = (f64, f64)> + Clone) -> anyhow::Result<Self> {
-        let (mut s, mut c, mut lat_sum, mut n) = (0.0, 0.0, 0.0, 0usize);
+        let (mut lat_sum, mut n) = (0.0, 0usize);
+        let mut lons = Vec::new();
         for (lon, lat) in lon_lat {
             if !(-90.0..=90.0).contains(&lat) {
                 bail!("--geo: the latitude (y) {lat} is outside -90..90 degrees");
@@ -103,16 +109,26 @@ impl Geo {
             if !(-360.0..=360.0).contains(&lon) {
                 bail!("--geo: the longitude (x) {lon} is outside -360..360 degrees");
             }
-            s += lon.to_radians().sin();
-            c += lon.to_radians().cos();
+            lons.push((lon + 180.0).rem_euclid(360.0) - 180.0);
             lat_sum += lat;
             n += 1;
         }
         if n == 0 {
             bail!("--geo: no points");
         }
+        lons.sort_by(f64::total_cmp);
+        let wrap_gap = lons[0] + 360.0 - lons[lons.len() - 1];
+        let (gap, after) = lons
+            .windows(2)
+            .map(|w| (w[1] - w[0], w[1]))
+            .fold((0.0, -180.0), |a, b| if b.0 > a.0 { b } else { a });
+        let lon0 = if gap >= LON_GAP_DEGREES && gap > wrap_gap {
+            after
+        } else {
+            -180.0
+        };
         Ok(Self {
-            lon0: s.atan2(c).to_degrees(),
+            lon0,
             lat0: lat_sum / n as f64,
         })
     }
@@ -124,12 +140,10 @@ impl Geo {
         [k * self.lat0.to_radians().cos(), k]
     }
 
-    /// `lon` within 180° of `lon0`.
+    /// `lon` in `[lon0, lon0 + 360)`.
     #[must_use]
     pub fn unwrap_lon(&self, lon: f64) -> f64 {
-        let d = (lon - self.lon0).rem_euclid(360.0);
-        let d = if d >= 180.0 { d - 360.0 } else { d };
-        self.lon0 + d
+        self.lon0 + (lon - self.lon0).rem_euclid(360.0)
     }
 }
 
@@ -272,7 +286,7 @@ fn rescale_extreme(points: &[DVec3], names: [&str; 3], shape: &mut Shape) {
     shape.factors *= k;
     shape.rescaled = true;
     shape.report.push(format!(
-        "shape: the box ({}, {}, {}) is {} ({:.0}:1); the view rescales x by {}, y by {}, z by {} to {} (--scale {} pins these, --scale 1,1,1 keeps true proportions)",
+        "shape: the box ({}, {}, {}) is {} ({:.0}:1); the view rescales x by {}, y by {}, z by {} to {} (--scale {} pins these, --scale {} keeps true proportions)",
         names[0],
         names[1],
         names[2],
@@ -283,6 +297,7 @@ fn rescale_extreme(points: &[DVec3], names: [&str; 3], shape: &mut Shape) {
         short(k.z),
         f(e * k),
         shape.scale_arg(),
+        if shape.factors.z < 0.0 { "1,1,-1" } else { "1,1,1" },
     ));
 }
 

@@ -46,6 +46,67 @@ pub fn random_points(seed: u64, n: usize, scale: f64, offset: DVec3) -> Vec<DVec
         .collect()
 }
 
+/// A synthetic particle set with a heavy-tailed density, in the unit cube: 15% of the `n`
+/// points uniform (the "field"), 85% in 24 Plummer spheres (density
+/// `∝ (1 + r²/a²)^(−5/2)`) with core radii `a` from `1e-3` to `3e-2` (log-uniform), masses
+/// drawn log-uniformly and cut off at `10a`; centres uniform in `[0.1, 0.9]³`. The DTFE
+/// density of 10,000 such points spans more than eight decades. Coordinates are rounded to
+/// 6 decimals (as the shipped CSV stores them); exact duplicates may result and are the
+/// loader's to merge.
+#[must_use]
+pub fn clustered_particles(seed: u64, n: usize) -> Vec<DVec3> {
+    let mut r = rng(seed);
+    let clusters: Vec<(DVec3, f64, f64)> = (0..24)
+        .map(|_| {
+            let c = DVec3::new(
+                r.gen_range(0.1..0.9),
+                r.gen_range(0.1..0.9),
+                r.gen_range(0.1..0.9),
+            );
+            let a = 10f64.powf(r.gen_range(-3.0..-1.5));
+            let mass = 10f64.powf(r.gen_range(0.0..1.5));
+            (c, a, mass)
+        })
+        .collect();
+    let total: f64 = clusters.iter().map(|c| c.2).sum();
+    let n_field = n * 15 / 100;
+    let round = |x: f64| (x * 1e6).round() / 1e6;
+    let mut out = Vec::with_capacity(n);
+    for _ in 0..n_field {
+        out.push(DVec3::new(r.gen(), r.gen(), r.gen()));
+    }
+    while out.len() < n {
+        // A cluster by mass, then a Plummer radius by inverting its cumulative mass
+        // `M(<r) = r³ / (r² + a²)^(3/2)`, cut at 10a, in a uniform direction.
+        let mut pick = r.gen_range(0.0..total);
+        let mut k = 0;
+        while k + 1 < clusters.len() && pick >= clusters[k].2 {
+            pick -= clusters[k].2;
+            k += 1;
+        }
+        let (c, a, _) = clusters[k];
+        let m: f64 = r.gen_range(1e-9..1.0f64);
+        let radius = a / (m.powf(-2.0 / 3.0) - 1.0).sqrt();
+        if radius > 10.0 * a {
+            continue;
+        }
+        let dir = loop {
+            let d = DVec3::new(
+                r.gen_range(-1.0..1.0),
+                r.gen_range(-1.0..1.0),
+                r.gen_range(-1.0..1.0),
+            );
+            if d.length_squared() <= 1.0 && d.length_squared() > 1e-6 {
+                break d.normalize();
+            }
+        };
+        out.push(c + dir * radius);
+    }
+    out.into_iter()
+        .map(|p| DVec3::new(round(p.x), round(p.y), round(p.z)))
+        .collect()
+}
+
 /// `n` points on the sphere of `radius` about the origin (rounded, so nearly cospherical).
 #[must_use]
 pub fn sphere_points(seed: u64, n: usize, radius: f64) -> Vec<DVec3> {
