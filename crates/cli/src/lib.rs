@@ -10,6 +10,7 @@ mod contour_cmd;
 pub mod coverage;
 pub mod defaults;
 pub mod dtfe;
+mod info_cmd;
 pub mod input;
 pub mod mapping;
 pub mod memory;
@@ -37,6 +38,9 @@ enum Command {
     Render(render_cmd::RenderArgs),
     /// Extract isosurfaces (marching tetrahedra) and write them (.ply, .vtp or .obj).
     Contour(contour_cmd::ContourArgs),
+    /// Describe a point file: counts, bounds, values, mesh quality, and a command line for a
+    /// good first picture.
+    Info(info_cmd::InfoArgs),
 }
 
 /// Runs the command line and maps errors to an exit code: 0 on success, 1 on any error
@@ -48,6 +52,7 @@ pub fn main() -> ExitCode {
         Command::Mesh(args) => mesh_cmd::run(&args),
         Command::Render(args) => render_cmd::run(&args),
         Command::Contour(args) => contour_cmd::run(&args),
+        Command::Info(args) => info_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
