@@ -74,7 +74,15 @@ fn render_writes_png_and_exr_and_fast_mode_is_close() {
     );
     let input = root("data/torus_lattice.csv");
     let scene = root("examples/fig1a_torus.toml");
-    let args = ["render", s(&input), "--scene", s(&scene), "--timings"];
+    // The PNG is compared with the EXR pixel for pixel: no annotations on it.
+    let args = [
+        "render",
+        s(&input),
+        "--scene",
+        s(&scene),
+        "--timings",
+        "--no-annotations",
+    ];
     let out = run_ok(
         tetcloud()
             .args(args)

@@ -24,7 +24,7 @@ use crate::scene::ContourSpec;
 
 /// The framing margin with annotations (the box's corners stay inside the view shrunk by
 /// this factor).
-pub const ANNOTATED_MARGIN: f64 = 1.15;
+pub const ANNOTATED_MARGIN: f64 = 1.3;
 
 /// What the annotations describe.
 pub struct Describe<'a> {

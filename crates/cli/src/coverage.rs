@@ -6,9 +6,10 @@
 //! from the frame's counters and the camera, in this order:
 //!
 //! 1. **the camera looks away**: (nearly) every cell is outside the view;
-//! 2. **the data is thinner than a pixel**: its bounding box projects to less than
-//!    [`THIN_PIXELS`] pixels across in one direction;
-//! 3. **the transfer function makes (nearly) every cell transparent**;
+//! 2. **the data is thinner than a pixel**: its bounding box projects to a sliver less than
+//!    [`THIN_PIXELS`] pixels thick (the silhouette's area over its longest diagonal);
+//! 3. **the transfer function makes (nearly) every cell transparent**, or the values have a
+//!    heavy tail and were mapped linearly (the ramp then spends itself on the peaks);
 //! 4. otherwise **the cloud is too faint** for its density scale.
 
 use tetcloud_geom::DVec3;
@@ -35,10 +36,10 @@ pub fn covered_share(image: &Image) -> f64 {
     n as f64 / (f64::from(w) * f64::from(h)).max(1.0)
 }
 
-/// The projected extent `[width, height]` in pixels of the box `lo..hi`, if every corner is
-/// in front of the eye.
+/// The thickness and the length in pixels of the box `lo..hi` as projected (its silhouette's
+/// area over its longest diagonal), if every corner is in front of the eye.
 fn projected_extent(camera: &Camera, lo: DVec3, hi: DVec3) -> Option<[f64; 2]> {
-    let (mut a, mut b) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let mut pts = Vec::with_capacity(8);
     for k in 0..8 {
         let c = DVec3::new(
             if k & 1 == 0 { lo.x } else { hi.x },
@@ -49,13 +50,47 @@ fn projected_extent(camera: &Camera, lo: DVec3, hi: DVec3) -> Option<[f64; 2]> {
         if camera.is_perspective() && cam.z <= 0.0 {
             return None;
         }
-        let s = camera.camera_to_screen(cam);
-        for d in 0..2 {
-            a[d] = a[d].min(s[d]);
-            b[d] = b[d].max(s[d]);
+        pts.push(camera.camera_to_screen(cam));
+    }
+    // Convex hull (monotone chain), then its area by the shoelace formula.
+    pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    let mut hull: Vec<[f64; 2]> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+            Box::new(pts.iter())
+        } else {
+            Box::new(pts.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    let n = hull.len();
+    let area = (0..n)
+        .map(|i| {
+            let (a, b) = (hull[i], hull[(i + 1) % n]);
+            a[0] * b[1] - a[1] * b[0]
+        })
+        .sum::<f64>()
+        .abs()
+        / 2.0;
+    let mut length = 0.0f64;
+    for a in &pts {
+        for b in &pts {
+            length = length.max((a[0] - b[0]).hypot(a[1] - b[1]));
         }
     }
-    Some([b[0] - a[0], b[1] - a[1]])
+    Some([area / length.max(1e-12), length])
 }
 
 /// What the caller knows about how to fix a transparent frame.
@@ -64,9 +99,11 @@ pub struct Hints<'a> {
     pub world_lo: DVec3,
     /// Upper corner.
     pub world_hi: DVec3,
-    /// An option that would make the transfer function show more (say a log mapping), if
-    /// the caller sees one.
+    /// What would make the transfer function show more in general.
     pub transfer_fix: &'a str,
+    /// A value mapping that would show more (the values have a heavy tail but were mapped
+    /// linearly), if the caller sees one.
+    pub mapping_fix: Option<&'a str>,
     /// The density scale.
     pub density_scale: f64,
 }
@@ -96,6 +133,10 @@ pub fn check(image: &Image, stats: &RenderStats, camera: &Camera, h: &Hints<'_>)
             "Likely cause: the data is thinner than a pixel in this view (its box projects to {:.1} x {:.1} pixels); --scale SX,SY,SZ stretches the thin axis (or --geo for longitude/latitude degrees).",
             e[0], e[1]
         )
+    } else if let Some(fix) = h.mapping_fix {
+        format!(
+            "Likely cause: the transfer function leaves almost every cell (nearly) transparent: {fix}."
+        )
     } else if stats.culled_transparent as f64 >= 0.9 * cells {
         format!(
             "Likely cause: the transfer function makes almost every cell transparent ({} of {} cells); {}.",
@@ -117,4 +158,49 @@ fn fmt(p: DVec3) -> String {
         crate::mapping::short(p.y),
         crate::mapping::short(p.z)
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{DataSummary, Framing, SceneFile};
+
+    #[test]
+    fn a_tall_thin_box_projects_thinner_than_a_pixel() {
+        let (lo, hi) = (
+            DVec3::new(-89.0, 28.0, 0.0),
+            DVec3::new(-86.7, 29.25, 1594.0),
+        );
+        let data = DataSummary {
+            lo,
+            hi,
+            values: &[],
+        };
+        let cam = SceneFile::default()
+            .resolve_camera(&data, &Framing::default())
+            .unwrap();
+        let e = projected_extent(&cam, lo, hi).unwrap();
+        assert!(e[0] < THIN_PIXELS && e[1] > 400.0, "{e:?}");
+        // With the legend's strip reserved the box leans, but it is just as thin.
+        let framing = Framing {
+            reserve_right: 0.3,
+            ..Framing::default()
+        };
+        let cam = SceneFile::default()
+            .resolve_camera(&data, &framing)
+            .unwrap();
+        let e = projected_extent(&cam, lo, hi).unwrap();
+        assert!(e[0] < THIN_PIXELS && e[1] > 300.0, "{e:?}");
+        // A cube is not thin.
+        let (lo, hi) = (DVec3::ZERO, DVec3::ONE);
+        let data = DataSummary {
+            lo,
+            hi,
+            values: &[],
+        };
+        let cam = SceneFile::default()
+            .resolve_camera(&data, &Framing::default())
+            .unwrap();
+        assert!(projected_extent(&cam, lo, hi).unwrap()[0] > 100.0);
+    }
 }

@@ -56,7 +56,7 @@ pub struct RenderArgs {
     #[arg(long)]
     pub no_annotations: bool,
     /// Render N frames around the data's vertical axis: numbered PNGs (`OUT_000.png`, ...)
-    /// and an animated `OUT.gif`, reusing the mesh and the order setup.
+    /// and an animated `OUT.gif`, tetrahedralizing and preparing the order once.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(2..=3600))]
     pub orbit: Option<u32>,
     /// Scene file (TOML): camera, cloud bands, contours, lights, clip planes, background.
@@ -265,17 +265,17 @@ fn choose_mapping(
     mapping::choose(values, requested, source)
 }
 
-/// What would make a transparent frame show more, for the coverage warning.
-fn transfer_fix(choice: &mapping::Choice, values: &[f64]) -> String {
+/// A mapping that would show more of linearly mapped heavy-tailed values, for the coverage
+/// warning.
+fn mapping_fix(choice: &mapping::Choice, values: &[f64]) -> Option<String> {
     let spread = mapping::Spread::of(values);
-    match choice.map {
-        ValueMap::Linear if spread.decades > mapping::DECADES_FOR_LOG => format!(
-            "the values span {:.1} decades: --scale-values {} (or leave --scale-values out to choose automatically)",
+    (choice.map == ValueMap::Linear && spread.decades > mapping::DECADES_FOR_LOG).then(|| {
+        format!(
+            "the values span {:.1} decades and are mapped linearly; --scale-values {} (or no --scale-values, to let tetcloud choose)",
             spread.decades,
             if spread.min < 0.0 { "symlog" } else { "log" }
-        ),
-        _ => "give [[cloud.band]] ranges over the values that matter in a scene file".into(),
-    }
+        )
+    })
 }
 
 fn run_in_pool(
@@ -376,10 +376,12 @@ fn run_in_pool(
             ..RenderOptions::default()
         },
     };
+    let fix = mapping_fix(&choice, values);
     let hints = coverage::Hints {
         world_lo: prepared.world_lo,
         world_hi: prepared.world_hi,
-        transfer_fix: &transfer_fix(&choice, values),
+        transfer_fix: "give [[cloud.band]] ranges over the values that matter in a scene file",
+        mapping_fix: fix.as_deref(),
         density_scale: scene.transfer.density_scale(),
     };
     if let Some(n) = args.orbit {
