@@ -231,13 +231,31 @@ pub fn default_transfer(
     scale: Option<f64>,
     mode: ColorMode,
 ) -> anyhow::Result<TransferFunction> {
-    if t.is_empty() {
-        bail!("no values to build a transfer function from");
-    }
     let n = match mode {
         ColorMode::Mixture => MIXTURE_BANDS,
         ColorMode::Constant => CONSTANT_BANDS,
     };
+    default_transfer_with_bands(t, weights, diverging, diagonal, scale, mode, n)
+}
+
+/// [`default_transfer`] with `n` bands per ramp (at least 1) instead of the mode's default
+/// (for measurements).
+///
+/// # Errors
+/// As [`default_transfer`].
+pub fn default_transfer_with_bands(
+    t: &[f64],
+    weights: Option<&[f64]>,
+    diverging: bool,
+    diagonal: f64,
+    scale: Option<f64>,
+    mode: ColorMode,
+    n: usize,
+) -> anyhow::Result<TransferFunction> {
+    if t.is_empty() {
+        bail!("no values to build a transfer function from");
+    }
+    let n = n.max(1);
     let weights = weights.filter(|w| w.len() == t.len());
     let weight = |k: usize| weights.map_or(1.0, |w| w[k]);
     let pairs = || t.iter().enumerate().map(|(k, &v)| (v, weight(k)));

@@ -49,8 +49,10 @@ pub const MAX_SAMPLES: u32 = 16;
 /// Image width when the scene gives none.
 pub const DEFAULT_WIDTH: u32 = 512;
 
-/// The colour mode of the default transfer function when `[cloud] mode` is not given.
-pub const DEFAULT_COLOR_MODE: ColorMode = ColorMode::Mixture;
+/// The colour mode of the default transfer function when `[cloud] mode` is not given:
+/// constant colours in [`crate::defaults::CONSTANT_BANDS`] narrow bands look like the
+/// mixture's smooth ramp and cost less per fragment (README, "Performance").
+pub const DEFAULT_COLOR_MODE: ColorMode = ColorMode::Constant;
 
 /// The file as written.
 #[derive(Debug, Default, Deserialize)]
