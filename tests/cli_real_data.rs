@@ -225,3 +225,82 @@ fn legend_and_axes_read_back() {
     let corner = e.pixels[(e.height / 2) * e.width + e.width - 20];
     assert_eq!(corner[3], 0.0);
 }
+
+/// `--orbit N`: N numbered PNGs beside `-o` and a looping GIF of N frames; the first frame
+/// is the single render's picture.
+#[test]
+fn orbit_writes_numbered_frames_and_a_gif() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = data("torus.csv");
+    let out = dir.path().join("spin.png");
+    let o = run_ok(
+        tetcloud()
+            .arg("render")
+            .arg(&input)
+            .args(["--orbit", "3", "--timings", "-o"])
+            .arg(&out),
+    );
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("orbit frame render: mean "), "{stdout}");
+    for k in 0..3 {
+        assert!(dir.path().join(format!("spin_00{k}.png")).is_file());
+    }
+    assert!(!out.exists(), "the frames are numbered; -o itself is not written");
+    let gif = std::fs::File::open(dir.path().join("spin.gif")).unwrap();
+    let decoder = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(gif)).unwrap();
+    use image::AnimationDecoder;
+    let frames = decoder.into_frames().collect_frames().unwrap();
+    assert_eq!(frames.len(), 3);
+    // Frame 0 is the single render of the same view.
+    let single = dir.path().join("single.png");
+    run_ok(tetcloud().arg("render").arg(&input).arg("-o").arg(&single));
+    let a = image::open(&single).unwrap().to_rgb8();
+    let b = image::open(dir.path().join("spin_000.png")).unwrap().to_rgb8();
+    assert_eq!(a, b);
+    // Frames 1 and 2 look from elsewhere.
+    let c = image::open(dir.path().join("spin_001.png")).unwrap().to_rgb8();
+    assert_ne!(a, c);
+    // --orbit wants -o and no EXR.
+    let e = common::run_fails(
+        tetcloud()
+            .arg("render")
+            .arg(&input)
+            .args(["--orbit", "3", "--exr"])
+            .arg(dir.path().join("x.exr")),
+        1,
+    );
+    assert!(e.contains("--orbit"), "{e}");
+}
+
+/// `tetcloud info` on the probes: counts, bounds, values, quality and a suggestion that
+/// renders.
+#[test]
+fn info_describes_the_probes() {
+    let o = run_ok(tetcloud().arg("info").arg(data("thermal-probes/probes.csv")));
+    let text = String::from_utf8_lossy(&o.stdout);
+    for want in [
+        "points: 245",
+        "x_m: ",
+        "aspect: ",
+        "value temperature_C: ",
+        "quantiles: 1%: ",
+        "histogram (12 bins):",
+        "hull volume: ",
+        "smallest dihedral angle ",
+        "radius ratio",
+        "suggested: tetcloud render ",
+    ] {
+        assert!(text.contains(want), "{want:?} missing:\n{text}");
+    }
+    // The CTD casts in degrees: the suggestion pins the rescaled, flipped z.
+    let o = run_ok(
+        tetcloud()
+            .arg("info")
+            .arg(data("ctd-gulf-of-mexico/ctd_casts_1dbar.csv"))
+            .args(&CTD_COLUMNS),
+    );
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("points: 7419"), "{text}");
+    let line = text.lines().find(|l| l.starts_with("suggested: ")).unwrap();
+    assert!(line.contains("--scale 1,1,-0.001"), "{line}");
+}

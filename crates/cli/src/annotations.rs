@@ -11,8 +11,8 @@
 //! labels.
 //!
 //! The default camera leaves room for them: a wider margin (tick labels and axis names sit
-//! outside the box's outline) and the legend's panel width kept free on the right
-//! ([`legend_reserve`]).
+//! outside the box's outline), a strip on the left for the labels of a vertical edge, and the
+//! legend's panel width kept free on the right ([`legend_reserve`]).
 
 use image::{Rgb, RgbImage, RgbaImage};
 use tetcloud_annotate::{annotate, Annotations, Axes, Legend};
@@ -24,7 +24,11 @@ use crate::scene::ContourSpec;
 
 /// The framing margin with annotations (the box's corners stay inside the view shrunk by
 /// this factor).
-pub const ANNOTATED_MARGIN: f64 = 1.3;
+pub const ANNOTATED_MARGIN: f64 = 1.2;
+
+/// The fraction of the width kept free on the left with annotations (for the labels of a
+/// vertical edge and its axis name).
+pub const LEFT_RESERVE: f64 = 0.08;
 
 /// What the annotations describe.
 pub struct Describe<'a> {

@@ -98,7 +98,12 @@ pub fn run(
     let delay = Delay::from_numer_denom_ms(4000u32.div_ceil(o.frames).max(20), 1);
     for (k, path) in pngs.iter().enumerate() {
         let angle = std::f64::consts::TAU * k as f64 / f64::from(o.frames);
-        let cam = turned(&scene.camera, centre, angle)?;
+        // Frame 0 is the single render's camera exactly.
+        let cam = if k == 0 {
+            scene.camera.clone()
+        } else {
+            turned(&scene.camera, centre, angle)?
+        };
         let (out, order, frame) = render_frame(setup, &cam, None)?;
         render_s.push(frame);
         order_s.push(order);

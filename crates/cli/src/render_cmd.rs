@@ -299,6 +299,7 @@ fn run_in_pool(
     let mut framing = scene::Framing::default();
     if annotate {
         framing.margin = annotations::ANNOTATED_MARGIN;
+        framing.reserve_left = annotations::LEFT_RESERVE;
     }
     let context = || match &args.scene {
         Some(p) => format!("in scene file {}", p.display()),

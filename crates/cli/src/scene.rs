@@ -215,6 +215,8 @@ pub struct Framing {
     pub margin: f64,
     /// The fraction of the image's width kept free on the right (for a legend), `0..0.5`.
     pub reserve_right: f64,
+    /// The fraction kept free on the left (for axis labels), `0..0.5`.
+    pub reserve_left: f64,
 }
 
 impl Default for Framing {
@@ -222,6 +224,7 @@ impl Default for Framing {
         Self {
             margin: 1.06,
             reserve_right: 0.0,
+            reserve_left: 0.0,
         }
     }
 }
@@ -563,9 +566,12 @@ impl SceneFile {
                 // when the target is not given.
                 let dir = DVec3::new(0.35, -1.0, 0.55).normalize();
                 let reserve = if given_target.is_some() {
-                    0.0
+                    [0.0, 0.0]
                 } else {
-                    framing.reserve_right.clamp(0.0, 0.5)
+                    [
+                        framing.reserve_left.clamp(0.0, 0.45),
+                        framing.reserve_right.clamp(0.0, 0.45),
+                    ]
                 };
                 match projection {
                     Projection::Perspective { fov_y_degrees } => {
@@ -763,8 +769,8 @@ struct View {
     aspect: f64,
     /// The view shrunk by this factor (≥ 1) is what the corners must stay in.
     margin: f64,
-    /// The fraction of the width kept free on the right.
-    reserve: f64,
+    /// The fractions of the width kept free on the left and on the right.
+    reserve: [f64; 2],
 }
 
 /// The distance from `target` along `dir`, and the sideways shift of eye and target, at
@@ -781,9 +787,11 @@ fn framing_distance(data: &DataSummary<'_>, target: DVec3, v: &View) -> (f64, DV
     let right = forward.cross(v.up).normalize_or(DVec3::X);
     let true_up = right.cross(forward);
     let a = v.tan_half * v.aspect;
-    // The free region [−a, a(1 − 2·reserve)]: centre and half-width, shrunk by the margin.
-    let u_c = -a * v.reserve;
-    let w = a * (1.0 - v.reserve) / v.margin;
+    // The free region [−a(1 − 2·left), a(1 − 2·right)]: centre and half-width, shrunk by the
+    // margin.
+    let [free_left, free_right] = v.reserve;
+    let u_c = a * (free_left - free_right);
+    let w = a * (1.0 - free_left - free_right) / v.margin;
     let tan_y = v.tan_half / v.margin;
     let radius = ((data.hi - data.lo).length() * 0.5).max(1e-12);
     let mut distance = radius * 1.05;

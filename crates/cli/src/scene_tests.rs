@@ -366,3 +366,47 @@ fn defaults_frame_the_data() {
     let constant = SceneFile::default().resolve(&data(&[2.0; 5])).unwrap();
     assert!(constant.transfer.band_index(2.0).is_some());
 }
+
+#[test]
+fn a_log_map_maps_bands_and_the_default_ramp() {
+    use crate::mapping::{MapName, ValueMap};
+    let f = parse("[cloud]\nmap = \"log\"\n[[cloud.band]]\nrange = [10.0, 1000.0]\ncolor = [1, 1, 1]\ndensity = [0, 1]\n").unwrap();
+    assert_eq!(f.map_name(), Some(MapName::Log));
+    let values = [1.0, 10.0, 100.0, 1e4];
+    let map = ValueMap::Log { floor: 0.1 };
+    let s = f
+        .resolve_with(
+            &data(&values),
+            &Defaults {
+                map,
+                ..Defaults::default()
+            },
+        )
+        .unwrap();
+    // The band's range is in log10 of the value, so its density is linear in the decade.
+    assert_eq!(s.transfer.bands()[0].range, [1.0, 3.0]);
+    // A band at or below the floor is empty under the log map: an error naming it.
+    let f = parse("[[cloud.band]]\nrange = [-5.0, 0.0]\ncolor = [1, 1, 1]\ndensity = [0, 1]\n").unwrap();
+    let e = f
+        .resolve_with(
+            &data(&values),
+            &Defaults {
+                map,
+                ..Defaults::default()
+            },
+        )
+        .unwrap_err();
+    assert!(e.to_string().contains("cloud.band[0].range"), "{e}");
+    // Without bands, the default ramp is built in log10 of the values.
+    let s = SceneFile::default()
+        .resolve_with(
+            &data(&values),
+            &Defaults {
+                map,
+                ..Defaults::default()
+            },
+        )
+        .unwrap();
+    assert!(s.transfer.band_index(4.0).is_some(), "log10(1e4) is shown");
+    assert!(s.transfer.band_index(1e4).is_none());
+}
