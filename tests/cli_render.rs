@@ -75,6 +75,7 @@ fn render_writes_png_and_exr_and_fast_mode_is_close() {
     let input = root("data/torus_lattice.csv");
     let scene = root("examples/fig1a_torus.toml");
     // The PNG is compared with the EXR pixel for pixel: no annotations on it.
+    // Tetrahedra (the fast mode's cells), not the lattice's boxes.
     let args = [
         "render",
         s(&input),
@@ -82,6 +83,7 @@ fn render_writes_png_and_exr_and_fast_mode_is_close() {
         s(&scene),
         "--timings",
         "--no-annotations",
+        "--delaunay",
     ];
     let out = run_ok(
         tetcloud()
@@ -464,8 +466,9 @@ fn huge_image_is_refused_before_the_work() {
 fn help_says_what_the_command_reads() {
     let out = run_ok(tetcloud().args(["render", "--help"]));
     let help = String::from_utf8_lossy(&out.stdout);
-    assert!(help.contains("point cloud (CSV)"), "{help}");
-    assert!(!help.contains("mesh"), "{help}");
+    for format in ["CSV", "NRRD", "legacy VTK", ".vtu", "--delaunay"] {
+        assert!(help.contains(format), "{format} not in {help}");
+    }
     assert!(
         help.contains("--samples") && help.contains("at least 1"),
         "{help}"

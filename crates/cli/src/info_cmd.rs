@@ -75,10 +75,10 @@ pub const BINS: usize = 12;
 /// # Errors
 /// When the mapping cannot be chosen (it always can for finite values).
 pub fn summarize(p: &Prepared) -> anyhow::Result<Info> {
-    let mut sorted = p.values.clone();
+    let mut sorted = p.values().to_vec();
     sorted.sort_by(f64::total_cmp);
     let (vmin, vmax) = (sorted[0], sorted[sorted.len() - 1]);
-    let choice = mapping::choose(&p.values, None, "")?;
+    let choice = mapping::choose(p.values(), None, "")?;
     let t: Vec<f64> = choice.map.apply(&sorted);
     let (tmin, tmax) = (t[0], t[t.len() - 1]);
     let mut histogram = vec![0usize; BINS];
@@ -102,20 +102,29 @@ pub fn summarize(p: &Prepared) -> anyhow::Result<Info> {
             }
         })
         .collect();
-    let mut min_angles = Vec::with_capacity(p.mesh.num_tets());
-    let mut ratios = Vec::with_capacity(p.mesh.num_tets());
+    let tets = p.data.tets();
+    let num_tets = tets.map_or(0, tetcloud_geom::TetMesh::num_tets);
+    let mut min_angles = Vec::with_capacity(num_tets);
+    let mut ratios = Vec::with_capacity(num_tets);
     let mut flat = 0;
     let mut hull_volume = 0.0;
-    for t in 0..p.mesh.num_tets() {
-        let pts = p.mesh.tet_points(t);
-        hull_volume += p.mesh.tet_volume(t).abs();
-        match (dihedral_angles(pts), radius_ratio(pts)) {
-            (Some(a), Some(r)) => {
-                min_angles.push(a.iter().copied().fold(f64::INFINITY, f64::min).to_degrees());
-                ratios.push(r);
+    match tets {
+        Some(mesh) => {
+            for t in 0..mesh.num_tets() {
+                let pts = mesh.tet_points(t);
+                hull_volume += mesh.tet_volume(t).abs();
+                match (dihedral_angles(pts), radius_ratio(pts)) {
+                    (Some(a), Some(r)) => {
+                        min_angles
+                            .push(a.iter().copied().fold(f64::INFINITY, f64::min).to_degrees());
+                        ratios.push(r);
+                    }
+                    _ => flat += 1,
+                }
             }
-            _ => flat += 1,
         }
+        // A lattice's boxes: no tetrahedra to measure; the volume is the boxes'.
+        None => hull_volume = p.data.vertex_volumes().iter().sum(),
     }
     min_angles.sort_by(f64::total_cmp);
     ratios.sort_by(f64::total_cmp);
@@ -141,7 +150,7 @@ pub fn summarize(p: &Prepared) -> anyhow::Result<Info> {
         histogram,
         bin_edges,
         hull_volume,
-        tets: p.mesh.num_tets(),
+        tets: num_tets,
         min_dihedral: min_angles.first().copied().unwrap_or(f64::NAN),
         dihedral_percentiles: pct(&min_angles),
         radius_ratio_percentiles: pct(&ratios),
@@ -211,7 +220,7 @@ pub fn report(args: &InfoArgs, p: &Prepared, info: &Info) -> String {
         short(info.aspect)
     );
     let [lo, hi] = info.value_range;
-    let _ = writeln!(s, "value {}: {} .. {}", p.value_name, short(lo), short(hi));
+    let _ = writeln!(s, "value {}: {} .. {}", p.value_name(), short(lo), short(hi));
     let qs: Vec<String> = QUANTILES
         .iter()
         .zip(&info.quantiles)

@@ -6,12 +6,14 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use tetcloud_gradient::Estimator;
-use tetcloud_io::{load_csv, CsvOptions, PointCloud, ValueColumn};
+use tetcloud_io::{load_csv, CsvOptions, PointCloud, ValueColumn, ZColumn};
 
 /// Where the samples come from.
 #[derive(Args, Debug, Clone)]
 pub struct InputArgs {
-    /// Input point cloud: CSV with a header row (comma, semicolon, tab or whitespace).
+    /// Input file, format detected from its content: CSV points (a header row; comma,
+    /// semicolon, tab or whitespace), NRRD (.nrrd, .nhdr), legacy VTK (.vtk: structured
+    /// points, structured or unstructured grid) or VTK XML unstructured grid (.vtu).
     #[arg(value_name = "INPUT")]
     pub path: PathBuf,
     /// Value column (default: the first column that is not a coordinate). `render` and
@@ -34,6 +36,10 @@ pub struct InputArgs {
     /// Also merge points closer than this distance (exact duplicates are always merged).
     #[arg(long, value_name = "DISTANCE")]
     pub merge_tolerance: Option<f64>,
+    /// Tetrahedralize a CSV whose points form a complete lattice (Delaunay) instead of
+    /// drawing the lattice's boxes.
+    #[arg(long)]
+    pub delaunay: bool,
 }
 
 /// Loads the samples and reports skipped and merged rows on stderr.
@@ -62,6 +68,9 @@ pub fn load_points_with(args: &InputArgs, value_column: ValueColumn) -> anyhow::
         value,
         skip_invalid: args.skip_invalid,
         merge_tolerance: args.merge_tolerance,
+        // A file without a z column is planar data (`planar_cmd`); the 3D steps refuse it
+        // as coplanar.
+        z_column: ZColumn::Optional,
         ..CsvOptions::default()
     };
     let cloud = load_csv(&args.path, &opts)
@@ -81,9 +90,14 @@ pub fn load_points_with(args: &InputArgs, value_column: ValueColumn) -> anyhow::
         format!("value column \"{}\"", cloud.value_name)
     };
     eprintln!(
-        "loaded {} points from {} ({column}); merged {} duplicate rows",
+        "loaded {} points from {} ({column}{}); merged {} duplicate rows",
         cloud.points.len(),
         args.path.display(),
+        if cloud.coordinate_names[2].is_none() {
+            ", no z column: planar data"
+        } else {
+            ""
+        },
         cloud.merged_duplicates
     );
     Ok(cloud)

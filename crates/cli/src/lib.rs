@@ -11,6 +11,7 @@ pub mod coverage;
 pub mod defaults;
 pub mod dtfe;
 mod info_cmd;
+pub mod dataset;
 pub mod input;
 pub mod mapping;
 pub mod memory;
@@ -21,6 +22,9 @@ pub mod progress;
 mod render_cmd;
 pub mod scene;
 pub mod shape;
+pub mod planar_cmd;
+mod probe_cmd;
+pub mod surfaces;
 
 /// Renders scattered 3D scalar data as a glowing density cloud with contour surfaces.
 #[derive(Parser, Debug)]
@@ -32,15 +36,21 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Tetrahedralize a point cloud (3D Delaunay) and write the mesh (.vtu or .vtk).
+    /// Turn any input into cells (Delaunay tetrahedra of a point cloud, a lattice's boxes, a
+    /// grid's or mesh's tetrahedra) and write them (.vtu with value and gradient, or .vtk).
     Mesh(mesh_cmd::MeshArgs),
-    /// Render a point cloud (CSV) to PNG and/or EXR.
+    /// Render a point cloud (CSV), lattice (NRRD, legacy VTK) or mesh (legacy VTK, .vtu) to PNG
+    /// and/or EXR.
     Render(render_cmd::RenderArgs),
     /// Extract isosurfaces (marching tetrahedra) and write them (.ply, .vtp or .obj).
     Contour(contour_cmd::ContourArgs),
     /// Describe a point file: counts, bounds, values, mesh quality, and a command line for a
     /// good first picture.
     Info(info_cmd::InfoArgs),
+    /// Draw planar data (no z column, or coplanar points) as a 2D map with isolines (PNG).
+    Planar(planar_cmd::PlanarArgs),
+    /// Interpolated value and gradient at query points (CSV; NaN outside the hull).
+    Probe(probe_cmd::ProbeArgs),
 }
 
 /// Runs the command line and maps errors to an exit code: 0 on success, 1 on any error
@@ -53,6 +63,8 @@ pub fn main() -> ExitCode {
         Command::Render(args) => render_cmd::run(&args),
         Command::Contour(args) => contour_cmd::run(&args),
         Command::Info(args) => info_cmd::run(&args),
+        Command::Planar(args) => planar_cmd::run(&args),
+        Command::Probe(args) => probe_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,9 +1,10 @@
-//! `tetcloud render`: load, tetrahedralize, order, render, write PNG and/or EXR.
+//! `tetcloud render`: load, make cells ([`crate::dataset`]: Delaunay tetrahedra, lattice
+//! boxes or a mesh file's cells), order, render, write PNG and/or EXR.
 //!
 //! The frame (`render:` in `--timings`) is the visibility order for this view plus the
 //! renderer's projection, culling, scan conversion, integration and compositing; loading,
-//! tetrahedralization and the view-independent order setup (circumspheres) are timed
-//! separately.
+//! tetrahedralization (or splitting) and the view-independent order setup (circumspheres,
+//! boundary check) are timed separately.
 //!
 //! Before any slow step the command checks what it can: output names and directories
 //! (writable), the scene file's data-independent values, and the image's memory against what
@@ -14,14 +15,18 @@
 //! the scene has contours; `gradients:` in `--timings`). Without `[[light]]` they are lit by a
 //! white head light shining along the view direction.
 //!
+//! Planar point clouds (no z column, or coplanar) take the planar path
+//! ([`crate::planar_cmd`]).
+//!
 //! The steps around the frame live in their own modules: [`crate::prepare`] (load, shape,
-//! tetrahedralize, DTFE), [`crate::mapping`] (the value mapping), [`crate::annotations`]
+//! make cells, DTFE), [`crate::mapping`] (the value mapping), [`crate::annotations`]
 //! (legend and axes on the PNG), [`crate::coverage`] (the warning for an empty frame) and
 //! [`crate::orbit`] (turntables).
 
 use crate::annotations::{self, Describe};
 use crate::mapping::{self, MapName, ValueMap};
-use crate::prepare::{prepare, Prepared};
+use crate::dataset::Orderer;
+use crate::prepare::Prepared;
 use crate::shape::ShapeArgs;
 use crate::{coverage, memory, scene};
 
@@ -32,11 +37,7 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use tetcloud_annotate::Annotations;
-use tetcloud_order::{PowerSort, SortDirection, View};
-use tetcloud_render::{
-    render_appearance, Appearance, Camera, ClipPlane, Contour, Image, Light, Projection,
-    RenderOptions, Rendered, Surfaces, Transparency,
-};
+use tetcloud_render::{render_appearance, Appearance, Camera, Image, RenderOptions, Rendered, Surfaces};
 
 use crate::input::{check_output_extension, GradientArg, InputArgs};
 
@@ -165,81 +166,33 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     pool.install(|| run_in_pool(args, &scene_file, samples))
 }
 
-/// The scene's contours, lights and clip planes as the renderer takes them; caps are coloured
-/// over the data's value range.
-fn surfaces(scene: &scene::Scene, values: &[f64], map: &ValueMap) -> anyhow::Result<Surfaces> {
-    let contours = scene
-        .contours
-        .iter()
-        .map(|c| Contour {
-            value: map.forward(c.value),
-            color: c.color,
-            transparency: match c.surface {
-                scene::SurfaceKind::Opacity(a) => Transparency::Opacity(a),
-                scene::SurfaceKind::Glass(k) => Transparency::Glass(k),
-            },
-            ka: c.ka,
-            kd: c.kd,
-            ks: c.ks,
-            shininess: c.shininess,
-        })
-        .collect();
-    let lights = scene
-        .lights
-        .iter()
-        .map(|l| Light {
-            direction: l.direction,
-            color: l.color,
-        })
-        .collect();
-    let clips = scene
-        .clips
-        .iter()
-        .map(|c| ClipPlane {
-            point: c.point,
-            normal: c.normal,
-            cap: c.cap,
-        })
-        .collect();
-    let (lo, hi) = values
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
-    let range = if lo <= hi { [lo, hi] } else { [0.0, 1.0] };
-    Surfaces::new(contours, lights, clips, range).context("invalid contours, lights or clip planes")
-}
-
 /// Everything a frame needs besides the camera.
 pub(crate) struct FrameSetup<'a> {
     pub prepared: &'a Prepared,
     /// The renderer's values (mapped).
     pub mapped: &'a [f64],
-    pub sorter: &'a PowerSort<'a>,
+    pub orderer: &'a Orderer<'a>,
     pub look: Appearance<'a>,
     pub options: RenderOptions,
 }
 
-/// One frame for `cam`: the visibility order and the render; returns the output and the
-/// order's and the whole frame's seconds.
+/// One frame for `cam`: the visibility order (for the rays that are drawn: the supersampled
+/// camera's) and the render; returns the output, the order's note (a non-convex boundary,
+/// warped faces) and the order's and the whole frame's seconds.
 pub(crate) fn render_frame(
     setup: &FrameSetup<'_>,
     cam: &Camera,
     progress: Option<&dyn tetcloud_render::Progress>,
-) -> anyhow::Result<(Rendered, f64, f64)> {
+) -> anyhow::Result<(Rendered, Option<String>, f64, f64)> {
     let frame_start = Instant::now();
-    let view = match cam.projection() {
-        Projection::Perspective { .. } => View::perspective(cam.eye()),
-        Projection::Orthographic { .. } => View::orthographic(cam.forward()),
-    }
-    .context("invalid view for the visibility order")?;
-    let order = setup
-        .sorter
-        .order(&view, SortDirection::FrontToBack)
-        .context("cannot order the cells for this view")?;
+    let n = setup.options.samples.max(1);
+    let fine = cam
+        .with_size(cam.width() * n, cam.height() * n)
+        .context("the supersampled image is too large")?;
+    let order = setup.orderer.order(&fine)?;
     let order_s = frame_start.elapsed().as_secs_f64();
     let out = render_appearance(
-        &setup.prepared.mesh,
+        setup.prepared.data.drawable(),
         setup.mapped,
         &order.cells,
         cam,
@@ -248,7 +201,7 @@ pub(crate) fn render_frame(
         progress,
     )
     .context("cannot render")?;
-    Ok((out, order_s, frame_start.elapsed().as_secs_f64()))
+    Ok((out, order.note, order_s, frame_start.elapsed().as_secs_f64()))
 }
 
 /// The value mapping: `--scale-values`, else the scene's `[cloud] map`, else automatic.
@@ -283,8 +236,21 @@ fn run_in_pool(
     scene_file: &scene::SceneFile,
     samples: u32,
 ) -> anyhow::Result<()> {
-    let prepared = prepare(&args.input, &args.shape)?;
-    let values = &prepared.values;
+    let read = crate::prepare::read(&args.input, &args.shape)?;
+    // Points without z, or all in one plane: the planar path (a map with isolines).
+    if let tetcloud_io::Dataset::Points(cloud) = &read.input.data {
+        if let Some(frame) = crate::planar_cmd::detect(cloud) {
+            return crate::planar_cmd::render_detected(
+                cloud,
+                &frame,
+                args.scene.as_deref(),
+                args.output.as_deref(),
+                args.exr.as_deref(),
+            );
+        }
+    }
+    let prepared = crate::prepare::finish(read, &args.input.path)?;
+    let values = prepared.values();
     let choice = choose_mapping(args, scene_file, values)?;
     eprintln!("{}", choice.reason);
     let map = choice.map;
@@ -305,7 +271,7 @@ fn run_in_pool(
         Some(p) => format!("in scene file {}", p.display()),
         None => "in the default scene".to_string(),
     };
-    let weights = crate::prepare::vertex_volumes(&prepared.mesh);
+    let weights = prepared.data.vertex_volumes();
     let mut scene = scene_file
         .resolve_with(
             &data,
@@ -326,7 +292,7 @@ fn run_in_pool(
             (a.min(v), b.max(v))
         });
     let describe = Describe {
-        title: &prepared.value_name,
+        title: prepared.value_name(),
         transfer: &scene.transfer,
         map: &map,
         values: [lo, hi],
@@ -344,7 +310,18 @@ fn run_in_pool(
             .resolve_camera(&data, &framing)
             .with_context(context)?;
     }
-    let surfaces = surfaces(&scene, &mapped, &map)?;
+    let (mapped_lo, mapped_hi) = mapped
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let range = if mapped_lo <= mapped_hi {
+        [mapped_lo, mapped_hi]
+    } else {
+        [0.0, 1.0]
+    };
+    let surfaces = crate::surfaces::surfaces_mapped(&scene, range, &|v| map.forward(v))
+        .context("invalid contours, lights or clip planes")?;
 
     // Vertex gradients give the contours their normals; only contours need them.
     let t = Instant::now();
@@ -352,20 +329,22 @@ fn run_in_pool(
         None
     } else {
         Some(
-            tetcloud_gradient::vertex_gradients(&prepared.mesh, &mapped, args.gradient.into())
+            prepared
+                .data
+                .gradients_of(&mapped, args.gradient.into())
                 .context("cannot estimate the vertex gradients for the contour normals")?,
         )
     };
     let gradients_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let sorter = PowerSort::new(&prepared.mesh).context("cannot prepare the visibility order")?;
+    let orderer = prepared.data.orderer()?;
     let order_setup_s = t.elapsed().as_secs_f64();
 
     let setup = FrameSetup {
         prepared: &prepared,
         mapped: &mapped,
-        sorter: &sorter,
+        orderer: &orderer,
         look: Appearance {
             transfer: &scene.transfer,
             surfaces: &surfaces,
@@ -403,7 +382,7 @@ fn run_in_pool(
     // ---- the frame
     let cam = &scene.camera;
     let pixels = u64::from(cam.width()) * u64::from(cam.height()) * u64::from(scene.samples).pow(2);
-    let big = prepared.mesh.num_tets() >= 200_000 || pixels >= 4_000_000;
+    let big = prepared.data.num_cells() >= 200_000 || pixels >= 4_000_000;
     let bar = if big {
         ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr())
     } else {
@@ -417,8 +396,11 @@ fn run_in_pool(
     let (fine_w, fine_h) = (cam.width() * scene.samples, cam.height() * scene.samples);
     bar.set_length(u64::from(fine_w.div_ceil(ts) * fine_h.div_ceil(ts)));
     let progress = TileBar(bar);
-    let (out, order_s, frame_s) = render_frame(&setup, cam, Some(&progress))?;
+    let (out, note, order_s, frame_s) = render_frame(&setup, cam, Some(&progress))?;
     progress.0.finish_and_clear();
+    if let Some(note) = note {
+        eprintln!("{note}");
+    }
     if let Some(w) = coverage::check(&out.image, &out.stats, cam, &hints) {
         eprintln!("warning: {w}");
     }
@@ -427,7 +409,7 @@ fn run_in_pool(
     write_outputs(args, &out.image, &scene, spec.as_ref())?;
     let write_s = t.elapsed().as_secs_f64();
 
-    report_frame(&out, &scene, &surfaces);
+    report_frame(&out, &scene, &surfaces, prepared.data.cell_name());
     if args.timings {
         // The `render:` line comes first: it is the one benchmarks parse.
         let st = &out.stats;
@@ -444,7 +426,7 @@ fn run_in_pool(
             st.tiles_seconds * 1e9 / (st.fragments.max(1) as f64)
         );
         println!("load: {:.6} s", prepared.load_s);
-        println!("tetrahedralize: {:.6} s", prepared.tet_s);
+        println!("{}: {:.6} s", prepared.data.mesh_step, prepared.tet_s);
         println!("order setup: {order_setup_s:.6} s");
         if gradients.is_some() {
             println!("gradients: {gradients_s:.6} s");
@@ -455,7 +437,12 @@ fn run_in_pool(
 }
 
 /// The one-line summary of a frame's counters.
-pub(crate) fn report_frame(out: &Rendered, scene: &scene::Scene, surfaces: &Surfaces) {
+pub(crate) fn report_frame(
+    out: &Rendered,
+    scene: &scene::Scene,
+    surfaces: &Surfaces,
+    cell_name: &str,
+) {
     let st = &out.stats;
     let clipped = if surfaces.clips().is_empty() {
         String::new()
@@ -473,7 +460,7 @@ pub(crate) fn report_frame(out: &Rendered, scene: &scene::Scene, surfaces: &Surf
         String::new()
     };
     eprintln!(
-        "{} tets ({} transparent, {} outside the view{clipped}{layered}), {} fragments, {}x{}{samples}",
+        "{} {cell_name} ({} transparent, {} outside the view{clipped}{layered}), {} fragments, {}x{}{samples}",
         st.cells,
         st.culled_transparent,
         st.culled_outside,

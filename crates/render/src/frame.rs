@@ -16,26 +16,14 @@ use tetcloud_geom::DVec3;
 use thiserror::Error;
 
 use crate::camera::Camera;
-use crate::cells::CellField;
 use crate::cells::ConvexCells;
-use crate::composite::{Compositing, TileBuffer};
-use crate::crossings::{scan_tet_crossings, CrossingShade};
-use crate::fast::{scan_tent_depths, tent, Tent};
-use crate::integrate::{expm1_nonpositive, integrate_band, integrate_segment_with, BandKernel};
-use crate::layers::{
-    clip_fate, draw_cell, finish_fragment, ClipFate, LayerCell, LayerContext, LayerScratch,
-};
-use crate::output::{Image, TileRow};
-use crate::raster::{
-    scan_cell, screen_bounds, CellSetup, Fragments, PixelRect, SetupError, TileScan, View,
-    MAX_FACES,
-};
-use crate::runs::{
-    scan_tet_direct, scan_tet_direct_excluding, scan_tet_runs, scan_tet_runs_excluding,
-    LaneExclusion,
-};
-use crate::slicing::for_each_piece;
-use crate::surfaces::{Shader, Surfaces, Transparency};
+use crate::composite::Compositing;
+use crate::integrate::BandKernel;
+use crate::layers::{clip_fate, ClipFate, LayerContext};
+use crate::output::Image;
+use crate::raster::{screen_bounds, PixelRect, View, MAX_FACES};
+use crate::surfaces::{Shader, Surfaces};
+use crate::tile::{render_tile, BinnedCell, FrameContext, TileScratch};
 use crate::transfer::{ColorMode, TransferFunction};
 
 /// Options of a frame.
@@ -51,11 +39,19 @@ pub struct RenderOptions {
     /// The approximate mode ([`crate::fast`]): tetrahedra are integrated exactly only
     /// through their thickest point and interpolated across their projection.
     pub fast: bool,
+    /// In the fast mode, the largest cells (screen bounding box, pixels per side) that are
+    /// interpolated; larger ones are integrated exactly, which caps the error where cells are
+    /// big on screen (see [`crate::fast`]).
+    pub fast_max_cell_pixels: u32,
     /// Rays per pixel along each axis: `N` takes the `N×N` stratified sub-pixel centres and
     /// averages their linear premultiplied colour and transmittance (smooth edges). `1`: one
     /// ray through the pixel centre.
     pub samples: u32,
 }
+
+/// [`RenderOptions::fast_max_cell_pixels`]'s default (chosen by the error it leaves; see
+/// [`crate::fast`]).
+pub const FAST_MAX_CELL_PIXELS: u32 = 16;
 
 impl Default for RenderOptions {
     fn default() -> Self {
@@ -66,6 +62,7 @@ impl Default for RenderOptions {
             // 64² tile's buffers stay in L2) and no slower at 1024² with 1M tets.
             tile_size: 64,
             fast: false,
+            fast_max_cell_pixels: FAST_MAX_CELL_PIXELS,
             samples: 1,
         }
     }
@@ -142,6 +139,9 @@ pub enum RenderError {
     /// A tile size of zero.
     #[error("tile size must be positive")]
     ZeroTile,
+    /// The mesh cannot be drawn (`ConvexCells::drawable` says why).
+    #[error("the mesh cannot be drawn: {0}")]
+    NotDrawable(&'static str),
     /// The gradient array does not match the points.
     #[error("{gradients} vertex gradients given for {points} points")]
     GradientCount {
@@ -433,6 +433,7 @@ fn render_frame<M: ConvexCells + ?Sized>(
         accumulate: options.compositing == Compositing::FrontToBack
             && tf.mode() == ColorMode::Constant,
     };
+    let frame = FrameContext::new(mesh, values, &view, tf, &kernels, &layers, options);
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = bins.len();
     let mut image = Image::zeroed(width, height);
@@ -452,10 +453,7 @@ fn render_frame<M: ConvexCells + ?Sized>(
                     x1: ((t % tx + 1) * ts).min(width),
                     y1: ((t / tx + 1) * ts).min(height),
                 };
-                let frags = render_tile(
-                    mesh, values, cells, &view, tf, &kernels, &layers, options, rect, scratch,
-                    &mut rows,
-                );
+                let frags = render_tile(&frame, cells, rect, scratch, &mut rows);
                 if let Some(p) = progress {
                     let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                     p.tiles_done(d, total);
@@ -478,6 +476,7 @@ fn validate<M: ConvexCells + ?Sized>(
     if options.tile_size == 0 {
         return Err(RenderError::ZeroTile);
     }
+    mesh.drawable().map_err(RenderError::NotDrawable)?;
     if values.len() != points.len() {
         return Err(RenderError::ValueCount {
             values: values.len(),
@@ -520,546 +519,4 @@ fn validate<M: ConvexCells + ?Sized>(
         }
     }
     Ok(())
-}
-
-/// Renders one tile: its cells in order, each scan converted inside the tile into a batch of
-/// fragments, integrated (vectorized when the cell lies in one grey band) and composited.
-#[allow(clippy::too_many_arguments)]
-fn render_tile<M: ConvexCells + ?Sized>(
-    mesh: &M,
-    values: &[f64],
-    cells: &[BinnedCell],
-    view: &View,
-    tf: &TransferFunction,
-    kernels: &[Option<BandKernel>],
-    layers: &LayerContext<'_>,
-    options: &RenderOptions,
-    tile: PixelRect,
-    scratch: &mut TileScratch,
-    out: &mut [TileRow<'_>],
-) -> u64 {
-    let TileScratch {
-        scan,
-        buf,
-        frags,
-        depths: scratch,
-        setup,
-        layer_scratch,
-    } = scratch;
-    scan.reset(view, tile);
-    let npix = scan.num_pixels();
-    buf.reset(npix);
-    frags.reserve(npix);
-    if scratch.len() < npix {
-        scratch.resize(npix, 0.0);
-    }
-    // Depth runs (see TileBuffer): front to back with constant band colours.
-    let accumulate =
-        options.compositing == Compositing::FrontToBack && tf.mode() == ColorMode::Constant;
-    let mode = options.compositing;
-    let thr = match mode {
-        Compositing::FrontToBack => options.termination,
-        Compositing::BackToFront => 0.0,
-    };
-    // The fused kernels (crate::runs) take tetrahedra that meet one grey band.
-    #[cfg(not(test))]
-    let fused_allowed = true;
-    #[cfg(test)]
-    let fused_allowed = !FUSED_OFF.load(std::sync::atomic::Ordering::Relaxed);
-    let fused = accumulate && fused_allowed;
-    if accumulate {
-        if let Some(b) = kernels.iter().position(Option::is_some) {
-            buf.start_runs(b as u32, thr);
-        }
-    }
-    // Front to back without depth runs (the mixture option): the direct fused kernel.
-    let direct = fused_allowed && mode == Compositing::FrontToBack && !accumulate;
-    // Where the next band below each band ends (−∞ if none): the fused kernels' cut at a
-    // band's lower end needs `f` below it to be in no band.
-    let below_end: Vec<f64> = tf
-        .bands()
-        .iter()
-        .map(|b| {
-            tf.bands()
-                .iter()
-                .map(|r| r.range[1])
-                .filter(|&end| end <= b.range[0])
-                .fold(f64::NEG_INFINITY, f64::max)
-        })
-        .collect();
-    let mut total = 0u64;
-    let mut one = |buf: &mut TileBuffer, binned: &BinnedCell| {
-        let (c, r) = (binned.cell, binned.rect);
-        let Some(rect) = r.intersect(&tile) else {
-            return;
-        };
-        if let Err(SetupError::TooManyFaces(_)) = setup.prepare(mesh, values, c as usize, view) {
-            return; // rejected by validate()
-        }
-        // The first band with a batch kernel that the cell's value range meets. Fragments
-        // that lie inside it (in the paper scene, all but those crossing a band boundary)
-        // take the batch kernel; the others are split by the general path.
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for &v in mesh.cell_vertices(c as usize) {
-            lo = lo.min(values[v as usize]);
-            hi = hi.max(values[v as usize]);
-        }
-        let kernel = tf
-            .bands()
-            .iter()
-            .zip(kernels)
-            .position(|(b, k)| k.is_some() && b.range[0] <= hi && lo < b.range[1])
-            .and_then(|k| Some((k, kernels[k].as_ref()?)));
-        // Whether that band is the only one the cell's values meet and the cell does not reach
-        // its upper end: then the cell's pieces are all of that band (below it, nothing).
-        let alone = kernel.is_some_and(|(band, kern)| {
-            hi < kern.range().1
-                && tf
-                    .bands()
-                    .iter()
-                    .enumerate()
-                    .all(|(b, r)| b == band || !(r.range[0] <= hi && lo < r.range[1]))
-        });
-        if binned.layered {
-            // A tetrahedron holding contours, seen from outside, in one grey band: the fused
-            // kernels take every pixel but those that cross a contour value or come close to
-            // one, which are finished (or redone exactly) with their layers.
-            let verts = mesh.cell_vertices(c as usize);
-            let route = (verts.len() == 4 && layers.surfaces.clips().is_empty() && alone)
-                .then_some(kernel)
-                .flatten()
-                .zip(setup.small_tet())
-                .filter(|_| fused || direct);
-            if let (Some(((band, kern), tet)), CellField::Linear { gradient, .. }) =
-                (route, mesh.cell_field(c as usize, values))
-            {
-                let ids = [verts[0], verts[1], verts[2], verts[3]];
-                let cell = LayerCell::tet(
-                    layers,
-                    mesh.points(),
-                    values,
-                    ids,
-                    gradient,
-                    &mut layer_scratch.polygons,
-                );
-                let exclude = LaneExclusion {
-                    levels: cell.levels(layers.surfaces),
-                    near: cell.near(),
-                };
-                if exclude.levels.len() <= 4 {
-                    frags.count = 0;
-                    let below = below_end[band];
-                    let contours = layers.surfaces.contours();
-                    let single = match exclude.levels {
-                        [_] => Some(
-                            &contours[layers
-                                .surfaces
-                                .levels()
-                                .partition_point(|&v| v < exclude.levels[0])],
-                        ),
-                        _ => None,
-                    };
-                    if let (true, Some(contour), Transparency::Opacity(alpha)) = (
-                        fused,
-                        single,
-                        single.map_or(Transparency::Glass(0.0), |c| c.transparency),
-                    ) {
-                        // One opaque or translucent contour: the crossings too are done in
-                        // lanes.
-                        let shade = CrossingShade {
-                            contour,
-                            t: 1.0 - alpha,
-                            near: cell.near(),
-                            normals: cell.normals(),
-                            gradient: cell.gradient(),
-                            lights: layers.shader.lights(),
-                        };
-                        let b = band as u32;
-                        let pixels = buf.pixels_mut();
-                        let counts = if view.perspective {
-                            scan_tet_crossings::<true>(
-                                setup, &tet, rect, scan, view, kern, b, below, &shade, thr, pixels,
-                                frags,
-                            )
-                        } else {
-                            scan_tet_crossings::<false>(
-                                setup, &tet, rect, scan, view, kern, b, below, &shade, thr, pixels,
-                                frags,
-                            )
-                        };
-                        total += counts.fragments;
-                        buf.live -= counts.terminated;
-                    } else if fused {
-                        let runs = buf.runs_mut();
-                        let b = band as u32;
-                        let counts = if view.perspective {
-                            scan_tet_runs_excluding::<true>(
-                                setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
-                            )
-                        } else {
-                            scan_tet_runs_excluding::<false>(
-                                setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
-                            )
-                        };
-                        total += counts.fragments;
-                        buf.live -= counts.terminated;
-                    } else {
-                        let cm = tf.mode();
-                        total += if view.perspective {
-                            scan_tet_direct_excluding::<true>(
-                                setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
-                            )
-                        } else {
-                            scan_tet_direct_excluding::<false>(
-                                setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
-                            )
-                        };
-                    }
-                    let polygons = &layer_scratch.polygons;
-                    total += for_live(buf, frags, thr, |buf, q, p| {
-                        let frag = (frags.length[q], frags.f_in[q], frags.f_out[q]);
-                        let alone = Some((band, kern));
-                        finish_fragment(layers, &cell, setup, scan, buf, polygons, p, frag, alone);
-                    });
-                    return;
-                }
-            }
-            total += draw_cell(
-                layers,
-                mesh,
-                values,
-                c as usize,
-                rect,
-                setup,
-                scan,
-                buf,
-                layer_scratch,
-            );
-            return;
-        }
-        // The fast mode's tents, for cells whose values stay inside one band: across a
-        // break the density or colour changes within the cell, which interpolation from
-        // one ray cannot follow, so those cells are rendered exactly.
-        let homogeneous = tf
-            .band_index(lo)
-            .is_some_and(|b| hi < tf.bands()[b].range[1]);
-        if let (true, true, Some(tet)) = (options.fast, homogeneous, setup.small_tet()) {
-            if let Some(t) = tent(setup, &tet, view) {
-                match kernel {
-                    Some((band, kern)) if accumulate => {
-                        // Grey band, constant colour: the optical depth is interpolated and
-                        // joins the pixels' depth runs.
-                        let (len, f_in, f_out) = t.peak_ray;
-                        let depth = kern.depth(len, f_in, f_out);
-                        frags.count = 0;
-                        let band = band as u32;
-                        let runs = buf.runs_mut();
-                        let counts =
-                            scan_tent_depths(&t, depth, setup, rect, scan, band, runs, frags);
-                        total += counts.fragments;
-                        buf.live -= counts.terminated;
-                        total += for_live(buf, frags, thr, |buf, q, p| {
-                            buf.add_depth(p, band, frags.length[q] * depth, kernels, thr);
-                            buf.end_fragment(p, thr);
-                        });
-                    }
-                    _ => {
-                        total += scan_tent(&t, tf, setup, rect, scan, buf, kernels, mode, thr);
-                    }
-                }
-                return;
-            }
-        }
-        if let (true, Some((band, kern)), Some(tet)) = (fused, kernel, setup.small_tet()) {
-            // The fused kernel emits nothing below the band, and only the band's pieces.
-            if alone {
-                // The fused kernel; the pixels it leaves go through the general path below.
-                frags.count = 0;
-                let runs = buf.runs_mut();
-                let band = band as u32;
-                let below = below_end[band as usize];
-                let counts = if view.perspective {
-                    scan_tet_runs::<true>(
-                        setup,
-                        &tet,
-                        rect,
-                        scan,
-                        kern,
-                        band,
-                        below,
-                        runs,
-                        LaneExclusion::NONE,
-                        frags,
-                    )
-                } else {
-                    scan_tet_runs::<false>(
-                        setup,
-                        &tet,
-                        rect,
-                        scan,
-                        kern,
-                        band,
-                        below,
-                        runs,
-                        LaneExclusion::NONE,
-                        frags,
-                    )
-                };
-                total += counts.fragments;
-                buf.live -= counts.terminated;
-                total += for_live(buf, frags, thr, |buf, q, p| {
-                    let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);
-                    accumulate_fragment(buf, tf, kernels, p, band, kern, len, f_in, f_out, thr);
-                });
-                return;
-            }
-        }
-        if let (true, true, Some((band, kern)), Some(tet)) =
-            (direct, alone, kernel, setup.small_tet())
-        {
-            frags.count = 0;
-            let (below, cm) = (below_end[band], tf.mode());
-            total += if view.perspective {
-                let none = LaneExclusion::NONE;
-                scan_tet_direct::<true>(
-                    setup, &tet, rect, scan, kern, below, cm, buf, thr, none, frags,
-                )
-            } else {
-                let none = LaneExclusion::NONE;
-                scan_tet_direct::<false>(
-                    setup, &tet, rect, scan, kern, below, cm, buf, thr, none, frags,
-                )
-            };
-            total += for_live(buf, frags, thr, |buf, q, p| {
-                let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);
-                // As add_all below would composite it.
-                let seg = if kern.contains(f_in, f_out) {
-                    let em1 = expm1_nonpositive(-kern.depth(len, f_in, f_out));
-                    kern.segment(em1, tf.mode(), f_in, f_out)
-                } else {
-                    integrate_segment_with(tf, kernels, len, f_in, f_out)
-                };
-                buf.add(p, &seg, mode);
-                buf.end_fragment(p, thr);
-            });
-            return;
-        }
-        scan_cell(
-            setup,
-            view,
-            rect,
-            scan,
-            |p| thr <= 0.0 || buf.is_live_with_run(p, thr),
-            frags,
-        );
-        let n = frags.count;
-        total += n as u64;
-        let (pix, len) = (&frags.pixel[..n], &frags.length[..n]);
-        let (f_in, f_out) = (&frags.f_in[..n], &frags.f_out[..n]);
-        match kernel {
-            Some((band, kern)) if accumulate => {
-                let depth = &mut scratch[..n];
-                kern.depths(len, f_in, f_out, depth);
-                for q in 0..n {
-                    let p = pix[q] as usize;
-                    if kern.contains(f_in[q], f_out[q]) {
-                        buf.add_depth(p, band as u32, depth[q], kernels, thr);
-                        buf.end_fragment(p, thr);
-                    } else {
-                        accumulate_fragment(
-                            buf,
-                            tf,
-                            kernels,
-                            p,
-                            band as u32,
-                            kern,
-                            len[q],
-                            f_in[q],
-                            f_out[q],
-                            thr,
-                        );
-                    }
-                }
-            }
-            Some((_, kern)) => {
-                let em1 = &mut scratch[..n];
-                kern.expm1_depths(len, f_in, f_out, em1);
-                let em1 = &*em1;
-                buf.add_all(
-                    pix,
-                    |q| {
-                        if kern.contains(f_in[q], f_out[q]) {
-                            kern.segment(em1[q], tf.mode(), f_in[q], f_out[q])
-                        } else {
-                            integrate_segment_with(tf, kernels, len[q], f_in[q], f_out[q])
-                        }
-                    },
-                    kernels,
-                    mode,
-                    thr,
-                );
-            }
-            None => buf.add_all(
-                pix,
-                |q| integrate_segment_with(tf, kernels, len[q], f_in[q], f_out[q]),
-                kernels,
-                mode,
-                thr,
-            ),
-        }
-    };
-    match mode {
-        Compositing::FrontToBack => {
-            for cell in cells {
-                if thr > 0.0 && buf.live == 0 {
-                    break;
-                }
-                one(buf, cell);
-            }
-        }
-        Compositing::BackToFront => cells.iter().rev().for_each(|cell| one(buf, cell)),
-    }
-    buf.flush_all(kernels);
-    let tw = scan.tw;
-    for (k, (color, trans)) in out.iter_mut().enumerate() {
-        color.copy_from_slice(&buf.color[k * tw..(k + 1) * tw]);
-        trans.copy_from_slice(&buf.trans[k * tw..(k + 1) * tw]);
-    }
-    total
-}
-
-/// Tests: turns the exact mode's fused kernel off, so that its images can be compared with
-/// the general path's (which must give the same bits).
-#[cfg(test)]
-pub(crate) static FUSED_OFF: std::sync::atomic::AtomicBool =
-    std::sync::atomic::AtomicBool::new(false);
-
-/// A cell filed into a tile: its id, screen bounds, and whether it has surface layers.
-#[derive(Clone, Copy, Debug)]
-struct BinnedCell {
-    cell: u32,
-    rect: PixelRect,
-    layered: bool,
-}
-
-/// A worker's buffers, reused across its tiles.
-struct TileScratch {
-    scan: TileScan,
-    buf: TileBuffer,
-    frags: Fragments,
-    depths: Vec<f64>,
-    setup: CellSetup,
-    layer_scratch: LayerScratch,
-}
-
-impl TileScratch {
-    fn new(view: &View, npix: usize) -> Self {
-        Self {
-            scan: TileScan::new(
-                view,
-                PixelRect {
-                    x0: 0,
-                    y0: 0,
-                    x1: 0,
-                    y1: 0,
-                },
-            ),
-            buf: TileBuffer::new(npix),
-            frags: Fragments::new(npix),
-            depths: vec![0.0; npix],
-            setup: CellSetup::default(),
-            layer_scratch: LayerScratch::default(),
-        }
-    }
-}
-
-/// Composites one fragment of a live pixel `p` front to back with depth runs: into the run
-/// of `band` when it lies inside it, else split at band boundaries (grey-band pieces join
-/// runs too, the others are integrated in full); then ends the fragment.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn accumulate_fragment(
-    buf: &mut TileBuffer,
-    tf: &TransferFunction,
-    kernels: &[Option<BandKernel>],
-    p: usize,
-    band: u32,
-    kern: &BandKernel,
-    len: f64,
-    f_in: f64,
-    f_out: f64,
-    thr: f64,
-) {
-    if kern.contains(f_in, f_out) {
-        buf.add_depth(p, band, kern.depth(len, f_in, f_out), kernels, thr);
-    } else {
-        for_each_piece(tf, len, f_in, f_out, |b, l, fa, fb| {
-            if let Some(k) = &kernels[b] {
-                buf.add_depth(p, b as u32, k.depth(l, fa, fb), kernels, thr);
-            } else {
-                buf.flush(p, kernels);
-                let seg = integrate_band(&tf.bands()[b], tf.density_scale(), tf.mode(), l, fa, fb);
-                buf.add(p, &seg, Compositing::FrontToBack);
-            }
-        });
-    }
-    buf.end_fragment(p, thr);
-}
-
-/// Composites tent `t` ([`crate::fast`]) into the live pixels of `rect` it covers; returns the
-/// number of fragments.
-#[allow(clippy::too_many_arguments)]
-fn scan_tent(
-    t: &Tent,
-    tf: &TransferFunction,
-    setup: &CellSetup,
-    rect: PixelRect,
-    scan: &TileScan,
-    buf: &mut TileBuffer,
-    kernels: &[Option<BandKernel>],
-    mode: Compositing,
-    thr: f64,
-) -> u64 {
-    let tile = scan.rect;
-    let peak = t.peak(tf, kernels);
-    let mut n = 0;
-    for j in rect.y0..rect.y1 {
-        let Some((x0, x1)) = setup.row_span(rect, j) else {
-            continue;
-        };
-        let jf = f64::from(j);
-        let row = (j - tile.y0) as usize * scan.tw;
-        for i in x0..x1 {
-            let w = t.weight(f64::from(i), jf);
-            let p = row + (i - tile.x0) as usize;
-            if w > 0.0 && (thr <= 0.0 || buf.is_live_with_run(p, thr)) {
-                buf.flush(p, kernels);
-                buf.add(p, &Tent::piece(&peak, w), mode);
-                buf.end_fragment(p, thr);
-                n += 1;
-            }
-        }
-    }
-    n
-}
-
-/// Calls `visit(buf, q, pixel)` for each of the `frags` a fused kernel handed back whose pixel
-/// is still live; returns how many.
-#[inline]
-fn for_live(
-    buf: &mut TileBuffer,
-    frags: &Fragments,
-    thr: f64,
-    mut visit: impl FnMut(&mut TileBuffer, usize, usize),
-) -> u64 {
-    let mut n = 0;
-    for q in 0..frags.count {
-        let p = frags.pixel[q] as usize;
-        if thr > 0.0 && !buf.is_live_with_run(p, thr) {
-            continue;
-        }
-        n += 1;
-        visit(buf, q, p);
-    }
-    n
 }
