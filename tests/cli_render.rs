@@ -74,6 +74,7 @@ fn render_writes_png_and_exr_and_fast_mode_is_close() {
     );
     let input = root("data/torus_lattice.csv");
     let scene = root("examples/fig1a_torus.toml");
+    // The PNG is compared with the EXR pixel for pixel: no annotations on it.
     // Tetrahedra (the fast mode's cells), not the lattice's boxes.
     let args = [
         "render",
@@ -81,6 +82,7 @@ fn render_writes_png_and_exr_and_fast_mode_is_close() {
         "--scene",
         s(&scene),
         "--timings",
+        "--no-annotations",
         "--delaunay",
     ];
     let out = run_ok(

@@ -28,7 +28,7 @@ use tetcloud_geom::{CellMesh, DVec3, TetMesh};
 use tetcloud_gradient::Estimator;
 use tetcloud_io::{
     CellType, CsvOptions, CurvilinearGrid, Dataset, Format, Lattice, LoadOptions, PointCloud,
-    UnstructuredMesh, ValueLocation,
+    UnstructuredMesh, ValueColumn, ValueLocation, ZColumn,
 };
 use tetcloud_order::{lattice_order, Mpvo, PowerSort, SortDirection, View};
 use tetcloud_render::{Camera, ConvexCells, Projection};
@@ -51,18 +51,40 @@ pub struct Input {
 ///
 /// The reader's error, which names the file, where in it, and the detected format.
 pub fn read(args: &InputArgs) -> anyhow::Result<Input> {
+    read_with(args, ValueColumn::Required, &mut |_| Ok(()))
+}
+
+/// [`read`] with a choice of whether a CSV needs a value column, and `shape` applied to a
+/// point cloud's points before the lattice test (the view's rescaling, `--geo`). A cloud read
+/// without values (`ValueColumn::Ignored`, or `Optional` on a file that has none) stays
+/// scattered points: its values will be the DTFE density of its tetrahedra.
+///
+/// # Errors
+///
+/// As [`read`], and `shape`'s.
+pub fn read_with(
+    args: &InputArgs,
+    value_column: ValueColumn,
+    shape: &mut dyn FnMut(&mut PointCloud) -> anyhow::Result<()>,
+) -> anyhow::Result<Input> {
     let path = &args.path;
     let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
     let format = tetcloud_io::detect_format(path, &bytes[..bytes.len().min(4096)]);
+    let value = match value_column {
+        ValueColumn::Ignored => None,
+        _ => args.value.clone(),
+    };
     let options = LoadOptions {
-        value: args.value.clone(),
+        value: value.clone(),
         csv: CsvOptions {
             x: args.x.clone(),
             y: args.y.clone(),
             z: args.z.clone(),
-            value: args.value.clone(),
+            value,
             skip_invalid: args.skip_invalid,
             merge_tolerance: args.merge_tolerance,
+            z_column: ZColumn::Optional,
+            value_column,
             ..CsvOptions::default()
         },
         detect_csv_lattice: false,
@@ -71,9 +93,11 @@ pub fn read(args: &InputArgs) -> anyhow::Result<Input> {
         .with_context(|| format!("cannot load {} (read as {format})", path.display()))?;
     drop(bytes);
     let data = match data {
-        Dataset::Points(cloud) => {
+        Dataset::Points(mut cloud) => {
             report_points(&cloud);
-            match (args.delaunay, cloud.to_lattice()) {
+            shape(&mut cloud)?;
+            let valued = !cloud.value_name.is_empty();
+            match (args.delaunay || !valued, cloud.to_lattice()) {
                 (false, Some(lattice)) => {
                     eprintln!(
                         "the points form a complete {} lattice (spacing {}): drawing its boxes \
@@ -275,18 +299,61 @@ impl Prepared {
     ///
     /// The gradient crate's error (a non-finite value).
     pub fn gradients(&self, estimator: Estimator) -> anyhow::Result<Vec<DVec3>> {
+        self.gradients_of(&self.values, estimator)
+    }
+
+    /// [`Prepared::gradients`] of other values on the same vertices (the mapped values the
+    /// renderer draws).
+    ///
+    /// # Errors
+    ///
+    /// As [`Prepared::gradients`].
+    pub fn gradients_of(&self, values: &[f64], estimator: Estimator) -> anyhow::Result<Vec<DVec3>> {
         match &self.cells {
-            Cells::Delaunay(m) | Cells::Tets { mesh: m, .. } => Ok(
-                tetcloud_gradient::vertex_gradients(m, &self.values, estimator)?,
-            ),
+            Cells::Delaunay(m) | Cells::Tets { mesh: m, .. } => {
+                Ok(tetcloud_gradient::vertex_gradients(m, values, estimator)?)
+            }
             Cells::Lattice(c) => {
                 let l = lattice_of(c)?;
-                Ok(tetcloud_gradient::lattice_gradients(
-                    l.axes(),
-                    &self.values,
-                )?)
+                Ok(tetcloud_gradient::lattice_gradients(l.axes(), values)?)
             }
         }
+    }
+
+    /// The tetrahedra, unless the cells are a lattice's boxes.
+    #[must_use]
+    pub fn tets(&self) -> Option<&TetMesh> {
+        match &self.cells {
+            Cells::Delaunay(m) | Cells::Tets { mesh: m, .. } => Some(m),
+            Cells::Lattice(_) => None,
+        }
+    }
+
+    /// The volume each vertex stands for: an equal share of the volume of each cell around
+    /// it (they add up to the volume of the cells). Weights for volume-weighted quantiles.
+    #[must_use]
+    pub fn vertex_volumes(&self) -> Vec<f64> {
+        let cells = self.drawable();
+        let points = cells.points();
+        let mut w = vec![0.0; points.len()];
+        for c in 0..cells.num_cells() {
+            let v = cells.cell_vertices(c);
+            let p = |k: usize| points[v[k] as usize];
+            let volume = match v.len() {
+                4 => tetcloud_geom::simplex::signed_volume([p(0), p(1), p(2), p(3)]).abs(),
+                // A lattice box: corners 0 and 6 are opposite.
+                8 => {
+                    let d = p(6) - p(0);
+                    (d.x * d.y * d.z).abs()
+                }
+                _ => 0.0,
+            };
+            let share = volume / v.len() as f64;
+            for &k in v {
+                w[k as usize] += share;
+            }
+        }
+        w
     }
 
     /// The view-independent part of the visibility order (circumspheres, boundary check).

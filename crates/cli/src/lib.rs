@@ -5,16 +5,25 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod annotations;
 mod contour_cmd;
+pub mod coverage;
+pub mod defaults;
+pub mod dtfe;
+mod info_cmd;
 pub mod dataset;
 pub mod input;
+pub mod mapping;
 pub mod memory;
 mod mesh_cmd;
-pub mod planar_cmd;
-mod probe_cmd;
+mod orbit;
+pub mod prepare;
 pub mod progress;
 mod render_cmd;
 pub mod scene;
+pub mod shape;
+pub mod planar_cmd;
+mod probe_cmd;
 pub mod surfaces;
 
 /// Renders scattered 3D scalar data as a glowing density cloud with contour surfaces.
@@ -35,6 +44,9 @@ enum Command {
     Render(render_cmd::RenderArgs),
     /// Extract isosurfaces (marching tetrahedra) and write them (.ply, .vtp or .obj).
     Contour(contour_cmd::ContourArgs),
+    /// Describe a point file: counts, bounds, values, mesh quality, and a command line for a
+    /// good first picture.
+    Info(info_cmd::InfoArgs),
     /// Draw planar data (no z column, or coplanar points) as a 2D map with isolines (PNG).
     Planar(planar_cmd::PlanarArgs),
     /// Interpolated value and gradient at query points (CSV; NaN outside the hull).
@@ -50,6 +62,7 @@ pub fn main() -> ExitCode {
         Command::Mesh(args) => mesh_cmd::run(&args),
         Command::Render(args) => render_cmd::run(&args),
         Command::Contour(args) => contour_cmd::run(&args),
+        Command::Info(args) => info_cmd::run(&args),
         Command::Planar(args) => planar_cmd::run(&args),
         Command::Probe(args) => probe_cmd::run(&args),
     };

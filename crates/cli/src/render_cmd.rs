@@ -14,8 +14,21 @@
 //! Contour surfaces are shaded with the vertex gradients of `--gradient` (computed only when
 //! the scene has contours; `gradients:` in `--timings`). Without `[[light]]` they are lit by a
 //! white head light shining along the view direction.
+//!
+//! Planar point clouds (no z column, or coplanar) take the planar path
+//! ([`crate::planar_cmd`]).
+//!
+//! The steps around the frame live in their own modules: [`crate::prepare`] (load, shape,
+//! make cells, DTFE), [`crate::mapping`] (the value mapping), [`crate::annotations`]
+//! (legend and axes on the PNG), [`crate::coverage`] (the warning for an empty frame) and
+//! [`crate::orbit`] (turntables).
 
-use crate::{dataset, memory, scene};
+use crate::annotations::{self, Describe};
+use crate::mapping::{self, MapName, ValueMap};
+use crate::dataset::Orderer;
+use crate::prepare::Prepared;
+use crate::shape::ShapeArgs;
+use crate::{coverage, memory, scene};
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -23,8 +36,8 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use tetcloud_geom::DVec3;
-use tetcloud_render::{render_appearance, Appearance, Image, RenderOptions};
+use tetcloud_annotate::Annotations;
+use tetcloud_render::{render_appearance, Appearance, Camera, Image, RenderOptions, Rendered, Surfaces};
 
 use crate::input::{check_output_extension, GradientArg, InputArgs};
 
@@ -33,6 +46,20 @@ use crate::input::{check_output_extension, GradientArg, InputArgs};
 pub struct RenderArgs {
     #[command(flatten)]
     pub input: InputArgs,
+    #[command(flatten)]
+    pub shape: ShapeArgs,
+    /// How values map to the transfer function: `linear`, `log` (positive values spanning
+    /// decades) or `symlog` (signed ones). Default: the scene's `[cloud] map`, else chosen
+    /// from the data (log when positive values span more than 3 decades).
+    #[arg(long, value_enum, value_name = "MAPPING")]
+    pub scale_values: Option<MapName>,
+    /// Leave the legend, the labelled box and the triad off the PNG (the EXR never has them).
+    #[arg(long)]
+    pub no_annotations: bool,
+    /// Render N frames around the data's vertical axis: numbered PNGs (`OUT_000.png`, ...)
+    /// and an animated `OUT.gif`, tetrahedralizing and preparing the order once.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(2..=3600))]
+    pub orbit: Option<u32>,
     /// Scene file (TOML): camera, cloud bands, contours, lights, clip planes, background.
     /// Without it the camera frames the data and the transfer function is built from the
     /// value distribution.
@@ -57,11 +84,9 @@ pub struct RenderArgs {
     /// Print the time of each phase; the `render:` line is the frame itself.
     #[arg(long)]
     pub timings: bool,
-    /// The paper's approximate mode: a tetrahedron inside one band and at most 16 pixels on
-    /// screen is integrated exactly only through its thickest point and interpolated across
-    /// its projection (Shirley–Tuchman); other cells are exact. Measured against an
-    /// independent ray marcher on three small test scenes: at most 0.10, on average at most
-    /// 0.0035 in linear RGBA (README, "Fast mode").
+    /// The paper's approximate mode: a tetrahedron inside one band is integrated exactly only
+    /// through its thickest point and interpolated across its projection (Shirley–Tuchman);
+    /// others are exact. On the paper's scene: RMSE 0.8/255, at most 10/255 (README).
     #[arg(long)]
     pub fast: bool,
 }
@@ -100,6 +125,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     if args.output.is_none() && args.exr.is_none() {
         anyhow::bail!("nothing to write: give -o OUT.png and/or --exr OUT.exr");
     }
+    if args.orbit.is_some() && (args.output.is_none() || args.exr.is_some()) {
+        anyhow::bail!(
+            "--orbit writes numbered PNGs and a GIF named after -o OUT.png; give -o and no --exr"
+        );
+    }
     for (p, ext) in [(&args.output, "png"), (&args.exr, "exr")] {
         if let Some(p) = p {
             check_output_extension(p, &[ext])?;
@@ -136,15 +166,79 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     pool.install(|| run_in_pool(args, &scene_file, samples))
 }
 
+/// Everything a frame needs besides the camera.
+pub(crate) struct FrameSetup<'a> {
+    pub prepared: &'a Prepared,
+    /// The renderer's values (mapped).
+    pub mapped: &'a [f64],
+    pub orderer: &'a Orderer<'a>,
+    pub look: Appearance<'a>,
+    pub options: RenderOptions,
+}
+
+/// One frame for `cam`: the visibility order (for the rays that are drawn: the supersampled
+/// camera's) and the render; returns the output, the order's note (a non-convex boundary,
+/// warped faces) and the order's and the whole frame's seconds.
+pub(crate) fn render_frame(
+    setup: &FrameSetup<'_>,
+    cam: &Camera,
+    progress: Option<&dyn tetcloud_render::Progress>,
+) -> anyhow::Result<(Rendered, Option<String>, f64, f64)> {
+    let frame_start = Instant::now();
+    let n = setup.options.samples.max(1);
+    let fine = cam
+        .with_size(cam.width() * n, cam.height() * n)
+        .context("the supersampled image is too large")?;
+    let order = setup.orderer.order(&fine)?;
+    let order_s = frame_start.elapsed().as_secs_f64();
+    let out = render_appearance(
+        setup.prepared.data.drawable(),
+        setup.mapped,
+        &order.cells,
+        cam,
+        &setup.look,
+        &setup.options,
+        progress,
+    )
+    .context("cannot render")?;
+    Ok((out, order.note, order_s, frame_start.elapsed().as_secs_f64()))
+}
+
+/// The value mapping: `--scale-values`, else the scene's `[cloud] map`, else automatic.
+fn choose_mapping(
+    args: &RenderArgs,
+    scene_file: &scene::SceneFile,
+    values: &[f64],
+) -> anyhow::Result<mapping::Choice> {
+    let (requested, source) = match (args.scale_values, scene_file.map_name()) {
+        (Some(m), _) => (Some(m), "--scale-values"),
+        (None, Some(m)) => (Some(m), "[cloud] map of the scene file"),
+        (None, None) => (None, ""),
+    };
+    mapping::choose(values, requested, source)
+}
+
+/// A mapping that would show more of linearly mapped heavy-tailed values, for the coverage
+/// warning.
+fn mapping_fix(choice: &mapping::Choice, values: &[f64]) -> Option<String> {
+    let spread = mapping::Spread::of(values);
+    (choice.map == ValueMap::Linear && spread.decades > mapping::DECADES_FOR_LOG).then(|| {
+        format!(
+            "the values span {:.1} decades and are mapped linearly; --scale-values {} (or no --scale-values, to let tetcloud choose)",
+            spread.decades,
+            if spread.min < 0.0 { "symlog" } else { "log" }
+        )
+    })
+}
+
 fn run_in_pool(
     args: &RenderArgs,
     scene_file: &scene::SceneFile,
     samples: u32,
 ) -> anyhow::Result<()> {
-    let t = Instant::now();
-    let input = dataset::read(&args.input)?;
+    let read = crate::prepare::read(&args.input, &args.shape)?;
     // Points without z, or all in one plane: the planar path (a map with isolines).
-    if let tetcloud_io::Dataset::Points(cloud) = &input.data {
+    if let tetcloud_io::Dataset::Points(cloud) = &read.input.data {
         if let Some(frame) = crate::planar_cmd::detect(cloud) {
             return crate::planar_cmd::render_detected(
                 cloud,
@@ -155,32 +249,78 @@ fn run_in_pool(
             );
         }
     }
-    let load_s = t.elapsed().as_secs_f64();
-    let prepared = dataset::prepare(input, &args.input.path, &mut |_, _| {})?;
-    let tet_s = prepared.mesh_time.as_secs_f64();
-    let values = &prepared.values;
+    let prepared = crate::prepare::finish(read, &args.input.path)?;
+    let values = prepared.values();
+    let choice = choose_mapping(args, scene_file, values)?;
+    eprintln!("{}", choice.reason);
+    let map = choice.map;
+    let mapped = map.apply(values);
 
-    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-    for &p in prepared.points() {
-        lo = lo.min(p);
-        hi = hi.max(p);
+    let data = scene::DataSummary {
+        lo: prepared.world_lo,
+        hi: prepared.world_hi,
+        values,
+    };
+    let annotate = !args.no_annotations && args.output.is_some();
+    let mut framing = scene::Framing::default();
+    if annotate {
+        framing.margin = annotations::ANNOTATED_MARGIN;
+        framing.reserve_left = annotations::LEFT_RESERVE;
     }
+    let context = || match &args.scene {
+        Some(p) => format!("in scene file {}", p.display()),
+        None => "in the default scene".to_string(),
+    };
+    let weights = prepared.data.vertex_volumes();
     let mut scene = scene_file
-        .resolve(&scene::DataSummary { lo, hi, values })
-        .with_context(|| match &args.scene {
-            Some(p) => format!("in scene file {}", p.display()),
-            None => "in the default scene".to_string(),
-        })?;
+        .resolve_with(
+            &data,
+            &scene::Defaults {
+                map,
+                framing,
+                weights: Some(&weights),
+            },
+        )
+        .with_context(context)?;
     scene.samples = samples;
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }
-    let (vmin, vmax) = values
+    let (lo, hi) = values
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         });
-    let surfaces = crate::surfaces::surfaces(&scene, [vmin, vmax])
+    let describe = Describe {
+        title: prepared.value_name(),
+        transfer: &scene.transfer,
+        map: &map,
+        values: [lo, hi],
+        contours: &scene.contours,
+        data_lo: prepared.data_lo,
+        data_hi: prepared.data_hi,
+        factors: prepared.shape.factors,
+        names: &prepared.names,
+    };
+    let spec = annotate.then(|| annotations::describe(&describe));
+    if let Some(legend) = spec.as_ref().and_then(|s| s.legend.as_ref()) {
+        // Keep the legend's strip free (when the scene leaves the camera to the defaults).
+        framing.reserve_right = annotations::legend_reserve(&scene.camera, legend);
+        scene.camera = scene_file
+            .resolve_camera(&data, &framing)
+            .with_context(context)?;
+    }
+    let (mapped_lo, mapped_hi) = mapped
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let range = if mapped_lo <= mapped_hi {
+        [mapped_lo, mapped_hi]
+    } else {
+        [0.0, 1.0]
+    };
+    let surfaces = crate::surfaces::surfaces_mapped(&scene, range, &|v| map.forward(v))
         .context("invalid contours, lights or clip planes")?;
 
     // Vertex gradients give the contours their normals; only contours need them.
@@ -190,30 +330,59 @@ fn run_in_pool(
     } else {
         Some(
             prepared
-                .gradients(args.gradient.into())
+                .data
+                .gradients_of(&mapped, args.gradient.into())
                 .context("cannot estimate the vertex gradients for the contour normals")?,
         )
     };
     let gradients_s = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let orderer = prepared.orderer()?;
+    let orderer = prepared.data.orderer()?;
     let order_setup_s = t.elapsed().as_secs_f64();
 
-    // ---- the frame
-    let frame_start = Instant::now();
-    let cam = &scene.camera;
-    // The order follows the rays that are drawn (the supersampled camera's).
-    let fine = cam
-        .with_size(cam.width() * scene.samples, cam.height() * scene.samples)
-        .context("the supersampled image is too large")?;
-    let order = orderer.order(&fine)?;
-    if let Some(note) = &order.note {
-        eprintln!("{note}");
+    let setup = FrameSetup {
+        prepared: &prepared,
+        mapped: &mapped,
+        orderer: &orderer,
+        look: Appearance {
+            transfer: &scene.transfer,
+            surfaces: &surfaces,
+            gradients: gradients.as_deref(),
+        },
+        options: RenderOptions {
+            fast: args.fast,
+            samples: scene.samples,
+            ..RenderOptions::default()
+        },
+    };
+    let fix = mapping_fix(&choice, values);
+    let hints = coverage::Hints {
+        world_lo: prepared.world_lo,
+        world_hi: prepared.world_hi,
+        transfer_fix: "give [[cloud.band]] ranges over the values that matter in a scene file",
+        mapping_fix: fix.as_deref(),
+        density_scale: scene.transfer.density_scale(),
+    };
+    if let Some(n) = args.orbit {
+        let out = args.output.as_deref().context("--orbit needs -o")?;
+        return crate::orbit::run(
+            &crate::orbit::Orbit {
+                frames: n,
+                output: out,
+                timings: args.timings,
+            },
+            &setup,
+            &scene,
+            spec.as_ref(),
+            &hints,
+        );
     }
-    let order_s = frame_start.elapsed().as_secs_f64();
+
+    // ---- the frame
+    let cam = &scene.camera;
     let pixels = u64::from(cam.width()) * u64::from(cam.height()) * u64::from(scene.samples).pow(2);
-    let big = prepared.num_cells() >= 200_000 || pixels >= 4_000_000;
+    let big = prepared.data.num_cells() >= 200_000 || pixels >= 4_000_000;
     let bar = if big {
         ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr())
     } else {
@@ -227,33 +396,54 @@ fn run_in_pool(
     let (fine_w, fine_h) = (cam.width() * scene.samples, cam.height() * scene.samples);
     bar.set_length(u64::from(fine_w.div_ceil(ts) * fine_h.div_ceil(ts)));
     let progress = TileBar(bar);
-    let look = Appearance {
-        transfer: &scene.transfer,
-        surfaces: &surfaces,
-        gradients: gradients.as_deref(),
-    };
-    let out = render_appearance(
-        prepared.drawable(),
-        values,
-        &order.cells,
-        cam,
-        &look,
-        &RenderOptions {
-            fast: args.fast,
-            samples: scene.samples,
-            ..RenderOptions::default()
-        },
-        Some(&progress),
-    )
-    .context("cannot render")?;
+    let (out, note, order_s, frame_s) = render_frame(&setup, cam, Some(&progress))?;
     progress.0.finish_and_clear();
-    let frame_s = frame_start.elapsed().as_secs_f64();
+    if let Some(note) = note {
+        eprintln!("{note}");
+    }
+    if let Some(w) = coverage::check(&out.image, &out.stats, cam, &hints) {
+        eprintln!("warning: {w}");
+    }
 
     let t = Instant::now();
-    write_outputs(args, &out.image, &scene.background)?;
+    write_outputs(args, &out.image, &scene, spec.as_ref())?;
     let write_s = t.elapsed().as_secs_f64();
 
-    let st = out.stats;
+    report_frame(&out, &scene, &surfaces, prepared.data.cell_name());
+    if args.timings {
+        // The `render:` line comes first: it is the one benchmarks parse.
+        let st = &out.stats;
+        println!("render: {frame_s:.6} s");
+        println!("  order: {order_s:.6} s");
+        println!("  project+cull+bin: {:.6} s", st.setup_seconds);
+        println!("  rasterize+integrate+composite: {:.6} s", st.tiles_seconds);
+        println!(
+            "  fragments/s: {:.3e}",
+            st.fragments as f64 / st.tiles_seconds.max(1e-12)
+        );
+        println!(
+            "  ns/fragment: {:.2}",
+            st.tiles_seconds * 1e9 / (st.fragments.max(1) as f64)
+        );
+        println!("load: {:.6} s", prepared.load_s);
+        println!("{}: {:.6} s", prepared.data.mesh_step, prepared.tet_s);
+        println!("order setup: {order_setup_s:.6} s");
+        if gradients.is_some() {
+            println!("gradients: {gradients_s:.6} s");
+        }
+        println!("write: {write_s:.6} s");
+    }
+    Ok(())
+}
+
+/// The one-line summary of a frame's counters.
+pub(crate) fn report_frame(
+    out: &Rendered,
+    scene: &scene::Scene,
+    surfaces: &Surfaces,
+    cell_name: &str,
+) {
+    let st = &out.stats;
     let clipped = if surfaces.clips().is_empty() {
         String::new()
     } else {
@@ -270,45 +460,53 @@ fn run_in_pool(
         String::new()
     };
     eprintln!(
-        "{} {} ({} transparent, {} outside the view{clipped}{layered}), {} fragments, {}x{}{samples}",
+        "{} {cell_name} ({} transparent, {} outside the view{clipped}{layered}), {} fragments, {}x{}{samples}",
         st.cells,
-        prepared.cell_name(),
         st.culled_transparent,
         st.culled_outside,
         st.fragments,
-        cam.width(),
-        cam.height()
+        scene.camera.width(),
+        scene.camera.height()
     );
-    if args.timings {
-        // The `render:` line comes first: it is the one benchmarks parse.
-        println!("render: {frame_s:.6} s");
-        println!("  order: {order_s:.6} s");
-        println!("  project+cull+bin: {:.6} s", st.setup_seconds);
-        println!("  rasterize+integrate+composite: {:.6} s", st.tiles_seconds);
-        println!(
-            "  fragments/s: {:.3e}",
-            st.fragments as f64 / st.tiles_seconds.max(1e-12)
-        );
-        println!("load: {load_s:.6} s");
-        println!("{}: {tet_s:.6} s", prepared.mesh_step);
-        println!("order setup: {order_setup_s:.6} s");
-        if gradients.is_some() {
-            println!("gradients: {gradients_s:.6} s");
-        }
-        println!("write: {write_s:.6} s");
+}
+
+/// The frame over the background as sRGB pixels, annotated unless `spec` is `None`.
+pub(crate) fn png_pixels(
+    image: &Image,
+    scene: &scene::Scene,
+    camera: &Camera,
+    spec: Option<&Annotations>,
+) -> image::RgbImage {
+    let rgb = image.to_srgb8(&scene.background);
+    match spec {
+        Some(spec) => annotations::draw(rgb, camera, spec),
+        None => image::RgbImage::from_raw(image.width(), image.height(), rgb)
+            .unwrap_or_else(|| image::RgbImage::new(image.width(), image.height())),
     }
-    Ok(())
+}
+
+/// PNG bytes of sRGB pixels.
+///
+/// # Errors
+/// When the encoder fails.
+pub(crate) fn encode_png(rgb: &image::RgbImage) -> anyhow::Result<Vec<u8>> {
+    let mut buf = std::io::Cursor::new(Vec::new());
+    rgb.write_to(&mut buf, image::ImageFormat::Png)
+        .context("cannot encode the PNG")?;
+    Ok(buf.into_inner())
 }
 
 /// Encodes every requested output, then writes them all or none.
 fn write_outputs(
     args: &RenderArgs,
     image: &Image,
-    bg: &tetcloud_render::Background,
+    scene: &scene::Scene,
+    spec: Option<&Annotations>,
 ) -> anyhow::Result<()> {
     let mut files: Vec<(&Path, Vec<u8>)> = Vec::new();
     if let Some(p) = &args.output {
-        files.push((p, image.to_png_bytes(bg).context("cannot encode the PNG")?));
+        let rgb = png_pixels(image, scene, &scene.camera, spec);
+        files.push((p, encode_png(&rgb)?));
     }
     if let Some(p) = &args.exr {
         files.push((p, image.to_exr_bytes().context("cannot encode the EXR")?));

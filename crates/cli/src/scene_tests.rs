@@ -269,18 +269,14 @@ fn mode_without_bands_picks_the_default_colouring() {
         .iter()
         .all(|b| b.color_hi.is_some()));
     assert_eq!(default.transfer.mode(), DEFAULT_COLOR_MODE);
-    // The same bands either way; the constant colour is the mean of the band's ends.
-    for (c, m) in constant
-        .transfer
-        .bands()
-        .iter()
-        .zip(mixture.transfer.bands())
-    {
-        assert_eq!((c.range, c.density), (m.range, m.density));
-        let hi = m.color_hi.unwrap();
-        let mean: [f64; 3] = std::array::from_fn(|k| 0.5 * (m.color[k] + hi[k]));
-        assert_eq!(c.color, mean);
-    }
+    // The same range either way, with narrower bands in constant mode (each band the mean
+    // of its ends' colours, so it costs no more per fragment than one band).
+    let (c, m) = (constant.transfer.bands(), mixture.transfer.bands());
+    // (0..99: the 99.5th percentile is the maximum, so no saturated band on top.)
+    assert_eq!(c.len(), crate::defaults::CONSTANT_BANDS);
+    assert_eq!(m.len(), crate::defaults::MIXTURE_BANDS);
+    assert_eq!(c[0].range[0], m[0].range[0]);
+    assert_eq!(c.last().map(|b| b.range[1]), m.last().map(|b| b.range[1]));
     // density_scale takes effect without bands too.
     let scaled = resolve("[cloud]\ndensity_scale = 2.5\n", &values).unwrap();
     assert_eq!(scaled.transfer.density_scale(), 2.5);
@@ -369,4 +365,48 @@ fn defaults_frame_the_data() {
     assert!(s.transfer.band_index(10.0).is_none());
     let constant = SceneFile::default().resolve(&data(&[2.0; 5])).unwrap();
     assert!(constant.transfer.band_index(2.0).is_some());
+}
+
+#[test]
+fn a_log_map_maps_bands_and_the_default_ramp() {
+    use crate::mapping::{MapName, ValueMap};
+    let f = parse("[cloud]\nmap = \"log\"\n[[cloud.band]]\nrange = [10.0, 1000.0]\ncolor = [1, 1, 1]\ndensity = [0, 1]\n").unwrap();
+    assert_eq!(f.map_name(), Some(MapName::Log));
+    let values = [1.0, 10.0, 100.0, 1e4];
+    let map = ValueMap::Log { floor: 0.1 };
+    let s = f
+        .resolve_with(
+            &data(&values),
+            &Defaults {
+                map,
+                ..Defaults::default()
+            },
+        )
+        .unwrap();
+    // The band's range is in log10 of the value, so its density is linear in the decade.
+    assert_eq!(s.transfer.bands()[0].range, [1.0, 3.0]);
+    // A band at or below the floor is empty under the log map: an error naming it.
+    let f = parse("[[cloud.band]]\nrange = [-5.0, 0.0]\ncolor = [1, 1, 1]\ndensity = [0, 1]\n").unwrap();
+    let e = f
+        .resolve_with(
+            &data(&values),
+            &Defaults {
+                map,
+                ..Defaults::default()
+            },
+        )
+        .unwrap_err();
+    assert!(e.to_string().contains("cloud.band[0].range"), "{e}");
+    // Without bands, the default ramp is built in log10 of the values.
+    let s = SceneFile::default()
+        .resolve_with(
+            &data(&values),
+            &Defaults {
+                map,
+                ..Defaults::default()
+            },
+        )
+        .unwrap();
+    assert!(s.transfer.band_index(4.0).is_some(), "log10(1e4) is shown");
+    assert!(s.transfer.band_index(1e4).is_none());
 }

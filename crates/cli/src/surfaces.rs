@@ -11,11 +11,24 @@ use crate::scene::{self, SurfaceKind};
 /// # Errors
 /// When the renderer refuses them (two contours at one value, too many clip planes).
 pub fn surfaces(scene: &scene::Scene, range: [f64; 2]) -> anyhow::Result<Surfaces> {
+    surfaces_mapped(scene, range, &|v| v)
+}
+
+/// [`surfaces`] for a renderer that draws mapped values (`--scale-values log`, …): each
+/// contour's value goes through `forward`; `range` is the mapped values' range.
+///
+/// # Errors
+/// As [`surfaces`].
+pub fn surfaces_mapped(
+    scene: &scene::Scene,
+    range: [f64; 2],
+    forward: &dyn Fn(f64) -> f64,
+) -> anyhow::Result<Surfaces> {
     let contours = scene
         .contours
         .iter()
         .map(|c| Contour {
-            value: c.value,
+            value: forward(c.value),
             color: c.color,
             transparency: match c.surface {
                 SurfaceKind::Opacity(a) => Transparency::Opacity(a),
