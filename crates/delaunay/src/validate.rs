@@ -235,24 +235,32 @@ pub fn check_delaunay(mesh: &TetMesh) -> Result<(), ValidationError> {
             }
         }
     }
+    // The volume identity in floating point. Each tetrahedron's volume comes from its own
+    // edge vectors, each boundary face's cone from the centroid as `f0 · (e1 × e2)` with the
+    // edges taken from the points, so every term is a triple product of vectors rounded
+    // once. Its rounding error is a small multiple of ε times the product of the three
+    // vectors' lengths, and the tolerance is 1e-9 times the sum of those products: a missing
+    // or doubled cell of ordinary shape shows, while nearly flat cells far from the origin
+    // (coordinates at 1e8), whose float volumes are noise, do not raise false alarms (the
+    // exact orientation and sphere tests above still cover them).
     let origin =
         mesh.points.iter().copied().sum::<tetcloud_geom::DVec3>() / mesh.points.len().max(1) as f64;
     let mut tets = 0.0;
     let mut scale = 0.0;
     for t in 0..mesh.num_tets() {
-        let v = signed_volume(mesh.tet_points(t).map(|p| p - origin));
-        tets += v;
-        scale += v.abs();
+        let p = mesh.tet_points(t);
+        tets += signed_volume(p);
+        scale += (p[1] - p[0]).length() * (p[2] - p[0]).length() * (p[3] - p[0]).length() / 6.0;
     }
     let mut hull = 0.0;
     for t in 0..mesh.num_tets() {
         for i in 0..4 {
             if mesh.neighbors[t][i] == NO_NEIGHBOR {
-                let f = mesh
-                    .face_vertices(t, i)
-                    .map(|v| mesh.points[v as usize] - origin);
+                let f = mesh.face_vertices(t, i).map(|v| mesh.points[v as usize]);
+                let (f0, e1, e2) = (f[0] - origin, f[1] - f[0], f[2] - f[0]);
                 // Outward face with the origin behind it: the cone has positive volume.
-                hull += signed_volume([tetcloud_geom::DVec3::ZERO, f[0], f[1], f[2]]);
+                hull += f0.dot(e1.cross(e2)) / 6.0;
+                scale += f0.length() * e1.length() * e2.length() / 6.0;
             }
         }
     }

@@ -130,6 +130,15 @@ pub(crate) fn parse_nrrd(data: &[u8], path: &Path) -> Result<Dataset, ReadError>
             }
             let data_path = path.parent().unwrap_or(Path::new("")).join(name);
             let data_ctx = Ctx::new(&data_path, Format::Nrrd);
+            // A device or FIFO (`/dev/zero`, `/dev/stdin`) would be read forever.
+            let meta = std::fs::metadata(&data_path).map_err(|e| data_ctx.io(e))?;
+            if !meta.is_file() {
+                return Err(ctx.unsupported(
+                    *at,
+                    format!("the data file {name:?}, which is not a regular file"),
+                    "tetcloud reads data from a regular file",
+                ));
+            }
             let bytes = std::fs::read(&data_path).map_err(|e| data_ctx.io(e))?;
             finish(&header, &data_ctx, &bytes, 0, &layout)
         }
@@ -202,7 +211,13 @@ fn finish(
             let decoded;
             let (bytes, base) = if encoding == Encoding::Gzip {
                 let mut out = Vec::with_capacity(needed.min(8 * file.len() as u64) as usize);
+                // Inflate no more than the data can use, so that a small file cannot expand
+                // into all of memory (a gzip bomb).
+                let limit = needed
+                    .saturating_add(header.byte_skip.max(0) as u64)
+                    .saturating_add(1);
                 flate2::read::MultiGzDecoder::new(&file[start..])
+                    .take(limit)
                     .read_to_end(&mut out)
                     .map_err(|e| {
                         ctx.err(
@@ -213,6 +228,13 @@ fn finish(
                             },
                         )
                     })?;
+                if out.len() as u64 == limit {
+                    return Err(ctx.unexpected(
+                        Location::Byte(start as u64),
+                        format!("{needed} bytes of {what} after decompression"),
+                        "more",
+                    ));
+                }
                 decoded = out;
                 (&decoded[..], None)
             } else {

@@ -119,6 +119,22 @@ pub(crate) fn tet_key(p: [DVec3; 4], origin: DVec3) -> Option<TetKey> {
     })
 }
 
+/// The stand-in key of a tetrahedron whose float circumsphere [`tet_key`] cannot give (a valid
+/// but nearly flat cell: the denominator rounds to zero or the centre overflows): its centroid
+/// as a sphere of radius 0, so the key is the squared distance from the eye to the centroid,
+/// with an infinite error bound. Every face of the cell then gets the exact test, and the
+/// repair puts the cell where the exact constraints say; `None` if even that overflows.
+#[must_use]
+pub(crate) fn centroid_key(p: [DVec3; 4], origin: DVec3) -> Option<TetKey> {
+    let center = (p[0] + p[1] + p[2] + p[3]) * 0.25 - origin;
+    let power = center.length_squared();
+    (center.is_finite() && power.is_finite()).then_some(TetKey {
+        center,
+        power,
+        center_error: f64::INFINITY,
+    })
+}
+
 /// `x = N / D` for edges `u, v, w` (normalized: largest component in `[1, 2)`), and a bound on
 /// `‖x̂ − x‖∞` for the exact offset of the exact (unrounded, unscaled-then-scaled) edges; `∞`
 /// when the denominator is too uncertain. `None` when `D̂` is zero or not finite.

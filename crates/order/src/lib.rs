@@ -154,7 +154,9 @@ pub enum OrderError {
         /// Number of cells.
         cells: usize,
     },
-    /// A tetrahedron with zero volume (or a circumsphere that overflows): it has no power key.
+    /// A tetrahedron with exactly zero volume (or one so far out that even its centroid
+    /// overflows): it has no power key. A nearly flat one whose float circumsphere fails gets
+    /// a stand-in key whose faces are all tested exactly.
     #[error("tetrahedron {tet} is flat, so it has no circumsphere")]
     FlatTet {
         /// The tetrahedron.

@@ -64,7 +64,7 @@ use rayon::prelude::*;
 use tetcloud_geom::{insphere, orient3d, DVec3, Orientation, SphereSide, TetMesh, NO_NEIGHBOR};
 
 use crate::cycle::find_cycle;
-use crate::key::{tet_key, KeyBound};
+use crate::key::{centroid_key, tet_key, KeyBound};
 use crate::radix::{item, key_bits, sort_items, SortAlgorithm};
 use crate::spatial::morton_order;
 use crate::{Cycle, OrderError, SortDirection, View};
@@ -288,7 +288,15 @@ impl<'m> PowerSort<'m> {
                 for k in 0..cs.len() {
                     let slot = ci * CHUNK + k;
                     let t = order[slot] as usize;
-                    let key = tet_key(mesh.tet_points(t), origin)
+                    let p = mesh.tet_points(t);
+                    // A nearly flat cell whose float circumsphere fails still has a key, if it
+                    // is not exactly flat: a guess whose faces are all tested exactly.
+                    let key = tet_key(p, origin)
+                        .or_else(|| {
+                            (orient3d(p[0], p[1], p[2], p[3]) != Orientation::Zero)
+                                .then(|| centroid_key(p, origin))
+                                .flatten()
+                        })
                         .ok_or(OrderError::FlatTet { tet: t as u32 })?;
                     cs[k] = key.center;
                     ps[k] = key.power;

@@ -46,7 +46,10 @@ impl<'a> Cursor<'a> {
         let rest = &self.data[self.pos..];
         let len = memchr(b'\n', rest).unwrap_or(rest.len());
         self.pos += (len + 1).min(rest.len());
-        self.line += 1;
+        // A last line without a line end leaves the cursor on that line, at the end.
+        if len < rest.len() {
+            self.line += 1;
+        }
         let text = &rest[..len];
         text.strip_suffix(b"\r").unwrap_or(text)
     }

@@ -466,8 +466,10 @@ impl<'a> Doc<'a> {
                 let start = usize::try_from(*offset).unwrap_or(usize::MAX);
                 let at = Location::Byte(app.start.saturating_add(*offset));
                 if start > app.data.len() {
+                    // The offset points past the end of the file: the place to name is the
+                    // start of the appended data, which is too short.
                     return Err(self.err(
-                        at,
+                        Location::Byte(app.start),
                         Problem::Truncated {
                             what: format!("the appended data before {what} (its offset)"),
                             needed: *offset,
