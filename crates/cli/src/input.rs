@@ -6,12 +6,14 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use tetcloud_gradient::Estimator;
-use tetcloud_io::{load_csv, CsvOptions, PointCloud};
+use tetcloud_io::{load_csv, CsvOptions, PointCloud, ZColumn};
 
 /// Where the samples come from.
 #[derive(Args, Debug, Clone)]
 pub struct InputArgs {
-    /// Input point cloud: CSV with a header row (comma, semicolon, tab or whitespace).
+    /// Input file, format detected from its content: CSV points (a header row; comma,
+    /// semicolon, tab or whitespace), NRRD (.nrrd, .nhdr), legacy VTK (.vtk: structured
+    /// points, structured or unstructured grid) or VTK XML unstructured grid (.vtu).
     #[arg(value_name = "INPUT")]
     pub path: PathBuf,
     /// Value column (default: the first column that is not a coordinate).
@@ -32,6 +34,10 @@ pub struct InputArgs {
     /// Also merge points closer than this distance (exact duplicates are always merged).
     #[arg(long, value_name = "DISTANCE")]
     pub merge_tolerance: Option<f64>,
+    /// Tetrahedralize a CSV whose points form a complete lattice (Delaunay) instead of
+    /// drawing the lattice's boxes.
+    #[arg(long)]
+    pub delaunay: bool,
 }
 
 /// Loads the samples and reports skipped and merged rows on stderr.
@@ -46,6 +52,9 @@ pub fn load_points(args: &InputArgs) -> anyhow::Result<PointCloud> {
         value: args.value.clone(),
         skip_invalid: args.skip_invalid,
         merge_tolerance: args.merge_tolerance,
+        // A file without a z column is planar data (`planar_cmd`); the 3D steps refuse it
+        // as coplanar.
+        z_column: ZColumn::Optional,
         ..CsvOptions::default()
     };
     let cloud = load_csv(&args.path, &opts)
@@ -60,10 +69,15 @@ pub fn load_points(args: &InputArgs) -> anyhow::Result<PointCloud> {
         }
     }
     eprintln!(
-        "loaded {} points from {} (value column \"{}\"); merged {} duplicate rows",
+        "loaded {} points from {} (value column \"{}\"{}); merged {} duplicate rows",
         cloud.points.len(),
         args.path.display(),
         cloud.value_name,
+        if cloud.coordinate_names[2].is_none() {
+            ", no z column: planar data"
+        } else {
+            ""
+        },
         cloud.merged_duplicates
     );
     Ok(cloud)
