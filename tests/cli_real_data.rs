@@ -245,7 +245,10 @@ fn orbit_writes_numbered_frames_and_a_gif() {
     for k in 0..3 {
         assert!(dir.path().join(format!("spin_00{k}.png")).is_file());
     }
-    assert!(!out.exists(), "the frames are numbered; -o itself is not written");
+    assert!(
+        !out.exists(),
+        "the frames are numbered; -o itself is not written"
+    );
     let gif = std::fs::File::open(dir.path().join("spin.gif")).unwrap();
     let decoder = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(gif)).unwrap();
     use image::AnimationDecoder;
@@ -255,10 +258,14 @@ fn orbit_writes_numbered_frames_and_a_gif() {
     let single = dir.path().join("single.png");
     run_ok(tetcloud().arg("render").arg(&input).arg("-o").arg(&single));
     let a = image::open(&single).unwrap().to_rgb8();
-    let b = image::open(dir.path().join("spin_000.png")).unwrap().to_rgb8();
+    let b = image::open(dir.path().join("spin_000.png"))
+        .unwrap()
+        .to_rgb8();
     assert_eq!(a, b);
     // Frames 1 and 2 look from elsewhere.
-    let c = image::open(dir.path().join("spin_001.png")).unwrap().to_rgb8();
+    let c = image::open(dir.path().join("spin_001.png"))
+        .unwrap()
+        .to_rgb8();
     assert_ne!(a, c);
     // --orbit wants -o and no EXR.
     let e = common::run_fails(
@@ -276,7 +283,11 @@ fn orbit_writes_numbered_frames_and_a_gif() {
 /// renders.
 #[test]
 fn info_describes_the_probes() {
-    let o = run_ok(tetcloud().arg("info").arg(data("thermal-probes/probes.csv")));
+    let o = run_ok(
+        tetcloud()
+            .arg("info")
+            .arg(data("thermal-probes/probes.csv")),
+    );
     let text = String::from_utf8_lossy(&o.stdout);
     for want in [
         "points: 245",

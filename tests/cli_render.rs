@@ -63,7 +63,7 @@ fn readme_first_command() {
 
 /// The figure 1a scene: PNG and EXR written, `render: <s> s` first on stdout; the EXR read
 /// back holds linear premultiplied RGBA in 32-bit floats consistent with the optics and with
-/// the PNG; `--fast` gives a close but different picture.
+/// the PNG; `--fast` gives a close but different picture where cells are small on screen.
 #[test]
 fn render_writes_png_and_exr_and_fast_mode_is_close() {
     let dir = tempfile::tempdir().unwrap();
@@ -72,22 +72,21 @@ fn render_writes_png_and_exr_and_fast_mode_is_close() {
         dir.path().join("fast.png"),
         dir.path().join("exact.exr"),
     );
-    let input = root("data/torus_lattice.csv");
     let scene = root("examples/fig1a_torus.toml");
     // The PNG is compared with the EXR pixel for pixel: no annotations on it.
-    // Tetrahedra (the fast mode's cells), not the lattice's boxes.
-    let args = [
-        "render",
-        s(&input),
-        "--scene",
-        s(&scene),
-        "--timings",
-        "--no-annotations",
-        "--delaunay",
-    ];
+    let args = |input: &str| {
+        [
+            "render".to_string(),
+            root(input).display().to_string(),
+            "--scene".to_string(),
+            scene.display().to_string(),
+            "--timings".to_string(),
+            "--no-annotations".to_string(),
+        ]
+    };
     let out = run_ok(
         tetcloud()
-            .args(args)
+            .args(args("data/torus_lattice.csv"))
             .arg("-o")
             .arg(&exact)
             .arg("--exr")
@@ -100,7 +99,21 @@ fn render_writes_png_and_exr_and_fast_mode_is_close() {
         "{stdout}"
     );
     check_exr_against_png(&exr, &exact);
-    run_ok(tetcloud().args(args).arg("--fast").arg("-o").arg(&fast));
+    // The fast mode interpolates tetrahedra of at most 16 pixels on screen: the 3000 random
+    // points' Delaunay tetrahedra, not the lattice's boxes (drawn exactly).
+    run_ok(
+        tetcloud()
+            .args(args("data/torus.csv"))
+            .arg("-o")
+            .arg(&exact),
+    );
+    run_ok(
+        tetcloud()
+            .args(args("data/torus.csv"))
+            .arg("--fast")
+            .arg("-o")
+            .arg(&fast),
+    );
     let (a, b) = (pixels(&exact), pixels(&fast));
     assert_eq!(a.dimensions(), (500, 500));
     assert_eq!(a.dimensions(), b.dimensions());
@@ -114,16 +127,16 @@ fn render_writes_png_and_exr_and_fast_mode_is_close() {
         }
     }
     eprintln!(
-        "fast vs exact PNG: mean |Δ| {:.3}/255, max {max}/255",
+        "fast vs exact PNG: mean |Δ| {:.4}/255, max {max}/255",
         diff as f64 / 750_000.0
     );
     assert!(lit > 20_000, "only {lit} lit pixels");
     let mean = diff as f64 / (3.0 * 500.0 * 500.0);
     assert!(max > 0, "fast and exact should differ");
-    // Measured: mean 0.60/255, max 14/255 (8-bit sRGB over black).
+    // Measured: mean 0.0011/255, max 5/255 (8-bit sRGB over black).
     assert!(
-        mean < 0.9 && max < 21,
-        "fast vs exact: mean |Δ| {mean:.2}/255, max {max}"
+        mean < 0.01 && max < 8,
+        "fast vs exact: mean |Δ| {mean:.4}/255, max {max}"
     );
 }
 

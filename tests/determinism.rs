@@ -70,7 +70,10 @@ fn exr_is_bit_identical_across_runs_threads_and_samples() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let base = render(d, "a", &["--threads", "2"]);
-    assert!(base == render(d, "b", &["--threads", "2"]), "two runs differ");
+    assert!(
+        base == render(d, "b", &["--threads", "2"]),
+        "two runs differ"
+    );
     for threads in ["1", "3"] {
         assert!(
             base == render(d, &format!("t{threads}"), &["--threads", threads]),
@@ -78,11 +81,18 @@ fn exr_is_bit_identical_across_runs_threads_and_samples() {
         );
     }
     let exr = read_exr(&d.join("a.exr"));
-    assert!(exr.pixels.iter().any(|p| p[3] > 0.1), "the scene shows something");
+    assert!(
+        exr.pixels.iter().any(|p| p[3] > 0.1),
+        "the scene shows something"
+    );
     let s3 = render(d, "s3", &["--samples", "3", "--threads", "1"]);
     for threads in ["2", "3"] {
         assert!(
-            s3 == render(d, &format!("s3t{threads}"), &["--samples", "3", "--threads", threads]),
+            s3 == render(
+                d,
+                &format!("s3t{threads}"),
+                &["--samples", "3", "--threads", threads]
+            ),
             "--samples 3 with {threads} threads differs from 1 thread"
         );
     }
@@ -93,5 +103,8 @@ fn exr_is_bit_identical_across_runs_threads_and_samples() {
         SCENE.replace("height = 47", "height = 47\nsamples = 3"),
     )
     .unwrap();
-    assert!(s3 == render(d, "key", &["--threads", "2"]), "samples = 3 differs from --samples 3");
+    assert!(
+        s3 == render(d, "key", &["--threads", "2"]),
+        "samples = 3 differs from --samples 3"
+    );
 }

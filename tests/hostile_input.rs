@@ -33,7 +33,9 @@ fn refused(dir: &Path, input: &Path, scene: Option<&Path>, keep: &[&str]) -> [St
     expected.sort();
     assert_eq!(files_in(dir), expected, "{render}\n{mesh}");
     for m in [&render, &mesh] {
-        assert!(m.starts_with("error: "), "{m}");
+        // Reports of what was read may come first; then the error.
+        let last = m.lines().rev().find(|l| l.starts_with("error: "));
+        assert!(last.is_some(), "{m}");
         assert!(!m.contains("panicked"), "{m}");
     }
     [render, mesh]
@@ -101,7 +103,10 @@ fn one_point() {
     let f = write(dir.path(), "one.csv", b"x,y,z,f\n1,2,3,4\n");
     for m in refused(dir.path(), &f, None, &["one.csv"]) {
         assert!(m.contains("one.csv"), "{m}");
-        assert!(m.contains("at least 4 distinct points, but the input has 1"), "{m}");
+        assert!(
+            m.contains("at least 4 distinct points, but the input has 1"),
+            "{m}"
+        );
     }
 }
 
@@ -113,10 +118,13 @@ fn four_coplanar_points() {
         "flat.csv",
         b"x,y,z,f\n0,0,5,1\n1,0,5,2\n0,1,5,3\n1,1,5,4\n",
     );
-    for m in refused(dir.path(), &f, None, &["flat.csv"]) {
-        assert!(m.contains("flat.csv"), "{m}");
-        assert!(m.contains("all 4 points lie in one plane"), "{m}");
-    }
+    // Coplanar points are planar data: a 2D map, not a volume. The outputs that need a
+    // volume (EXR, tetrahedra in .vtu) are refused, naming what to ask for instead.
+    let [render, mesh] = refused(dir.path(), &f, None, &["flat.csv"]);
+    assert!(render.contains("flat.csv: planar data"), "{render}");
+    assert!(render.contains("an EXR output needs 3D data"), "{render}");
+    assert!(mesh.contains("flat.csv is planar data"), "{mesh}");
+    assert!(mesh.contains(".vtp"), "{mesh}");
 }
 
 #[test]
@@ -129,7 +137,10 @@ fn a_million_duplicate_rows() {
     let f = write(dir.path(), "million.csv", &text);
     for m in refused(dir.path(), &f, None, &["million.csv"]) {
         assert!(m.contains("million.csv"), "{m}");
-        assert!(m.contains("at least 4 distinct points, but the input has 1"), "{m}");
+        assert!(
+            m.contains("at least 4 distinct points, but the input has 1"),
+            "{m}"
+        );
     }
 }
 

@@ -11,7 +11,7 @@
 
 #![allow(missing_docs, clippy::unwrap_used)]
 
-use tetcloud_cli::{defaults, mapping, prepare};
+use tetcloud_cli::{defaults, mapping};
 use tetcloud_geom::DVec3;
 use tetcloud_order::{PowerSort, SortDirection, View};
 use tetcloud_render::{
@@ -52,7 +52,7 @@ fn main() {
     let choice = mapping::choose(&values, None, "").unwrap();
     println!("{} tets; {}", mesh.num_tets(), choice.reason);
     let mapped = choice.map.apply(&values);
-    let weights = prepare::vertex_volumes(&mesh);
+    let weights = tetcloud_cli::dataset::vertex_volumes(&mesh);
     let diagonal = 2.0 * 3f64.sqrt();
     let one_band = TransferFunction::new(
         vec![Band::new([0.1, 1.01], [1.0, 0.6, 0.25], [0.0, 1.0])],

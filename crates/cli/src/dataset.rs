@@ -329,31 +329,10 @@ impl Prepared {
         }
     }
 
-    /// The volume each vertex stands for: an equal share of the volume of each cell around
-    /// it (they add up to the volume of the cells). Weights for volume-weighted quantiles.
+    /// The volume each vertex stands for ([`vertex_volumes`]).
     #[must_use]
     pub fn vertex_volumes(&self) -> Vec<f64> {
-        let cells = self.drawable();
-        let points = cells.points();
-        let mut w = vec![0.0; points.len()];
-        for c in 0..cells.num_cells() {
-            let v = cells.cell_vertices(c);
-            let p = |k: usize| points[v[k] as usize];
-            let volume = match v.len() {
-                4 => tetcloud_geom::simplex::signed_volume([p(0), p(1), p(2), p(3)]).abs(),
-                // A lattice box: corners 0 and 6 are opposite.
-                8 => {
-                    let d = p(6) - p(0);
-                    (d.x * d.y * d.z).abs()
-                }
-                _ => 0.0,
-            };
-            let share = volume / v.len() as f64;
-            for &k in v {
-                w[k as usize] += share;
-            }
-        }
-        w
+        vertex_volumes(self.drawable())
     }
 
     /// The view-independent part of the visibility order (circumspheres, boundary check).
@@ -370,6 +349,32 @@ impl Prepared {
             Cells::Lattice(c) => Orderer::Lattice(lattice_of(c)?),
         })
     }
+}
+
+/// The volume each vertex stands for: an equal share of the volume of each cell around
+/// it (they add up to the volume of the cells). Weights for volume-weighted quantiles.
+#[must_use]
+pub fn vertex_volumes(cells: &dyn ConvexCells) -> Vec<f64> {
+    let points = cells.points();
+    let mut w = vec![0.0; points.len()];
+    for c in 0..cells.num_cells() {
+        let v = cells.cell_vertices(c);
+        let p = |k: usize| points[v[k] as usize];
+        let volume = match v.len() {
+            4 => tetcloud_geom::simplex::signed_volume([p(0), p(1), p(2), p(3)]).abs(),
+            // A lattice box: corners 0 and 6 are opposite.
+            8 => {
+                let d = p(6) - p(0);
+                (d.x * d.y * d.z).abs()
+            }
+            _ => 0.0,
+        };
+        let share = volume / v.len() as f64;
+        for &k in v {
+            w[k as usize] += share;
+        }
+    }
+    w
 }
 
 fn lattice_of(c: &CellMesh) -> anyhow::Result<&LatticeCells> {

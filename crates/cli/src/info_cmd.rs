@@ -220,7 +220,13 @@ pub fn report(args: &InfoArgs, p: &Prepared, info: &Info) -> String {
         short(info.aspect)
     );
     let [lo, hi] = info.value_range;
-    let _ = writeln!(s, "value {}: {} .. {}", p.value_name(), short(lo), short(hi));
+    let _ = writeln!(
+        s,
+        "value {}: {} .. {}",
+        p.value_name(),
+        short(lo),
+        short(hi)
+    );
     let qs: Vec<String> = QUANTILES
         .iter()
         .zip(&info.quantiles)
@@ -307,6 +313,7 @@ mod tests {
                 z: None,
                 skip_invalid: false,
                 merge_tolerance: None,
+                delaunay: false,
             },
             shape: ShapeArgs {
                 geo,

@@ -8,22 +8,22 @@ use clap::{Parser, Subcommand};
 pub mod annotations;
 mod contour_cmd;
 pub mod coverage;
+pub mod dataset;
 pub mod defaults;
 pub mod dtfe;
 mod info_cmd;
-pub mod dataset;
 pub mod input;
 pub mod mapping;
 pub mod memory;
 mod mesh_cmd;
 mod orbit;
+pub mod planar_cmd;
 pub mod prepare;
+mod probe_cmd;
 pub mod progress;
 mod render_cmd;
 pub mod scene;
 pub mod shape;
-pub mod planar_cmd;
-mod probe_cmd;
 pub mod surfaces;
 
 /// Renders scattered 3D scalar data as a glowing density cloud with contour surfaces.

@@ -9,7 +9,6 @@
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::Context;
 use tetcloud_geom::DVec3;
 use tetcloud_io::{Dataset, PointCloud, ValueColumn};
 
@@ -191,7 +190,8 @@ pub fn finish(read: Read, path: &Path) -> anyhow::Result<Prepared> {
     };
     let mut data = dataset::prepare(input, path, &mut |_, _| {})?;
     let tet_s = data.mesh_time.as_secs_f64();
-    let dtfe = matches!(data.cells, Cells::Delaunay(_)) && (dtfe_asked || data.value_name.is_empty());
+    let dtfe =
+        matches!(data.cells, Cells::Delaunay(_)) && (dtfe_asked || data.value_name.is_empty());
     if dtfe {
         if let Cells::Delaunay(mesh) = &data.cells {
             // Densities per unit of the data's own volume: undo the view's rescaling (not the

@@ -24,8 +24,8 @@
 //! [`crate::orbit`] (turntables).
 
 use crate::annotations::{self, Describe};
-use crate::mapping::{self, MapName, ValueMap};
 use crate::dataset::Orderer;
+use crate::mapping::{self, MapName, ValueMap};
 use crate::prepare::Prepared;
 use crate::shape::ShapeArgs;
 use crate::{coverage, memory, scene};
@@ -37,7 +37,9 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use tetcloud_annotate::Annotations;
-use tetcloud_render::{render_appearance, Appearance, Camera, Image, RenderOptions, Rendered, Surfaces};
+use tetcloud_render::{
+    render_appearance, Appearance, Camera, Image, RenderOptions, Rendered, Surfaces,
+};
 
 use crate::input::{check_output_extension, GradientArg, InputArgs};
 
@@ -201,7 +203,12 @@ pub(crate) fn render_frame(
         progress,
     )
     .context("cannot render")?;
-    Ok((out, order.note, order_s, frame_start.elapsed().as_secs_f64()))
+    Ok((
+        out,
+        order.note,
+        order_s,
+        frame_start.elapsed().as_secs_f64(),
+    ))
 }
 
 /// The value mapping: `--scale-values`, else the scene's `[cloud] map`, else automatic.

@@ -386,7 +386,8 @@ fn a_log_map_maps_bands_and_the_default_ramp() {
     // The band's range is in log10 of the value, so its density is linear in the decade.
     assert_eq!(s.transfer.bands()[0].range, [1.0, 3.0]);
     // A band at or below the floor is empty under the log map: an error naming it.
-    let f = parse("[[cloud.band]]\nrange = [-5.0, 0.0]\ncolor = [1, 1, 1]\ndensity = [0, 1]\n").unwrap();
+    let f = parse("[[cloud.band]]\nrange = [-5.0, 0.0]\ncolor = [1, 1, 1]\ndensity = [0, 1]\n")
+        .unwrap();
     let e = f
         .resolve_with(
             &data(&values),

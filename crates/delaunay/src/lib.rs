@@ -40,9 +40,16 @@ pub use validate::{check_delaunay, check_topology, ValidationError};
 /// differences must not overflow.
 pub const MAX_COORDINATE: f64 = 1e30;
 /// Smallest supported bounding-box side: below it the predicates' products (and the rounding
-/// errors the exact stages track) could underflow. Isolated tiny coordinates (a value of
-/// 1e-40 in unit-sized data) are fine.
+/// errors the exact stages track) could underflow.
 pub const MIN_EXTENT: f64 = 1e-30;
+/// Smallest supported magnitude of a nonzero coordinate. Every bit of a coordinate at least
+/// this large is worth at least `2^-186`, so every exact product of up to five coordinate
+/// differences (the degree of `insphere`) is a multiple of `2^-930`, which floating point
+/// holds exactly even among subnormals: nothing underflows, and the exact stages stay exact.
+/// Below it they need not: a 2×4×4 lattice whose x coordinates are −40 and 2.4e-306 came out
+/// with a flat tetrahedron, and points whose x coordinates all lie near −2e-307 made the
+/// point location walk cycle (both found by the hostile-input tests). Zero is fine.
+pub const MIN_COORDINATE: f64 = 1e-40;
 
 /// Seed of the BRIO shuffle: the insertion order, and so the output, is reproducible.
 const BRIO_SEED: u64 = 0x7e7c_1044;
@@ -94,6 +101,14 @@ pub enum DelaunayError {
         /// The offending coordinate.
         value: f64,
     },
+    /// A nonzero coordinate too small for the exact predicates.
+    #[error("point {index} has coordinate {value:e}, nonzero but smaller than the supported {MIN_COORDINATE:e}: the exact predicates' products would underflow (round it to 0, or rescale the data)")]
+    TooTiny {
+        /// Index of the point in the input.
+        index: usize,
+        /// The offending coordinate.
+        value: f64,
+    },
     /// More points than 32-bit vertex ids can address.
     #[error("{count} points exceed the supported maximum of {max}")]
     TooManyPoints {
@@ -126,7 +141,8 @@ pub type Progress<'a> = &'a mut dyn FnMut(usize, usize);
 /// Tetrahedralizes `points` (3D Delaunay).
 ///
 /// # Errors
-/// [`DelaunayError`] for non-finite coordinates, coordinates beyond [`MAX_COORDINATE`], a
+/// [`DelaunayError`] for non-finite coordinates, coordinates beyond [`MAX_COORDINATE`] or
+/// nonzero ones below [`MIN_COORDINATE`], a
 /// bounding box smaller than [`MIN_EXTENT`], fewer than four distinct points, or inputs that
 /// are all collinear or all coplanar.
 pub fn triangulate(points: Vec<DVec3>) -> Result<Triangulation, DelaunayError> {
@@ -176,6 +192,14 @@ pub fn triangulate_with_progress(
     };
     if extent > 0.0 && extent < MIN_EXTENT {
         return Err(DelaunayError::TooSmall { extent });
+    }
+    if let Some((index, value)) = points
+        .iter()
+        .enumerate()
+        .flat_map(|(i, p)| p.to_array().map(|c| (i, c)))
+        .find(|&(_, c)| c != 0.0 && c.abs() < MIN_COORDINATE)
+    {
+        return Err(DelaunayError::TooTiny { index, value });
     }
     if n < 4 {
         return Err(DelaunayError::TooFewPoints { distinct: n });

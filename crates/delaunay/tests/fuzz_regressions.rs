@@ -15,13 +15,78 @@ fn bits(p: [u64; 3]) -> DVec3 {
 #[test]
 fn volume_check_of_a_flat_tet_at_1e8() {
     let points = vec![
-        bits([4730986895511650304, 4726483295884279808, 4530839991990218125]),
-        bits([4738316373166391296, 4737168216739020800, 4541027782865676528]),
-        bits([4726550404748279808, 4726483295884279808, 4726483295884279808]),
+        bits([
+            4730986895511650304,
+            4726483295884279808,
+            4530839991990218125,
+        ]),
+        bits([
+            4738316373166391296,
+            4737168216739020800,
+            4541027782865676528,
+        ]),
+        bits([
+            4726550404748279808,
+            4726483295884279808,
+            4726483295884279808,
+        ]),
         bits([4726483295884279808, 0, 0]),
     ];
     let tri = triangulate(points).expect("four affinely independent points");
     assert_eq!(tri.mesh.num_tets(), 1);
     check_topology(&tri.mesh).expect("topology");
     check_delaunay(&tri.mesh).expect("a single positive tetrahedron is valid");
+}
+
+/// A 2×4×4 lattice whose x coordinates are −40 and 2.4e-306 (found by the `points`
+/// proptest): the exact predicates' products of the tiny coordinate underflowed, and the
+/// result held a flat tetrahedron. Such coordinates are now refused, naming the point; with
+/// the tiny coordinate at 0 the lattice is tetrahedralized validly.
+#[test]
+fn subnormal_products_are_refused_not_miscomputed() {
+    let lattice = |tiny: f64| -> Vec<DVec3> {
+        let mut p = Vec::new();
+        for z in [
+            37.333333333333336,
+            -9.666666666666664,
+            -56.666666666666664,
+            -103.66666666666666,
+        ] {
+            for y in [-3.9e7, -3.899989e7, -3.899978e7, -3.899967e7] {
+                for x in [tiny, -40.0] {
+                    p.push(DVec3::new(x, y, z));
+                }
+            }
+        }
+        p
+    };
+    let e = triangulate(lattice(2.380_829_028_602_705_5e-306)).expect_err("tiny coordinate");
+    assert!(
+        matches!(
+            e,
+            tetcloud_delaunay::DelaunayError::TooTiny { index: 0, .. }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("round it to 0"), "{e}");
+    let tri = triangulate(lattice(0.0)).expect("a lattice");
+    check_topology(&tri.mesh).expect("topology");
+    check_delaunay(&tri.mesh).expect("Delaunay");
+}
+
+/// Points in unit-sized data whose z coordinates are noise around 1e-305 (a plane with
+/// subnormal jitter; found by the `points` proptest, which also found such an axis making
+/// the point location walk cycle): refused before any insertion.
+#[test]
+fn subnormal_noise_on_an_axis_is_refused() {
+    let points: Vec<DVec3> = (0..27)
+        .map(|i| {
+            let noise = if i % 2 == 0 { 1e-305 } else { -3e-305 };
+            DVec3::new(f64::from(i % 3), f64::from((i / 3) % 3), noise)
+        })
+        .collect();
+    assert!(matches!(
+        triangulate(points),
+        Err(tetcloud_delaunay::DelaunayError::TooTiny { index: 0, .. })
+    ));
 }

@@ -255,9 +255,17 @@ fn degenerate_inputs_get_typed_errors() {
     assert!(matches!(e(huge), Some(DelaunayError::OutOfRange { .. })));
     let tiny: Vec<DVec3> = uniform(10, 1).iter().map(|&p| p * 1e-120).collect();
     assert!(matches!(e(tiny), Some(DelaunayError::TooSmall { .. })));
-    // An isolated tiny coordinate in unit-sized data is fine.
+    // A nonzero coordinate below MIN_COORDINATE is refused, naming the point; one at it, or
+    // zero, is fine.
     let mut near_zero = uniform(10, 1);
     near_zero[3].x = 1e-200;
+    assert!(matches!(
+        e(near_zero.clone()),
+        Some(DelaunayError::TooTiny { index: 3, value }) if value == 1e-200
+    ));
+    near_zero[3].x = tetcloud_delaunay::MIN_COORDINATE;
+    assert!(triangulate(near_zero.clone()).is_ok());
+    near_zero[3].x = 0.0;
     assert!(triangulate(near_zero).is_ok());
     let mut inf = uniform(10, 1);
     inf[2].z = f64::INFINITY;

@@ -2,7 +2,9 @@
 
 use std::path::Path;
 
-use tetcloud_io::{detect_lattice, parse_csv, CsvOptions, Delimiter, PointCloud};
+use tetcloud_io::{
+    detect_lattice, parse_csv, CsvOptions, Delimiter, PointCloud, ValueColumn, ZColumn,
+};
 
 use crate::input::Input;
 
@@ -35,6 +37,17 @@ pub fn options(input: &mut Input<'_>) -> CsvOptions {
         delimiter,
         skip_invalid: flags & 0x40 != 0,
         merge_tolerance,
+        // The top bit: planar files (no z column) and files without a value column load.
+        z_column: if flags & 0x80 != 0 {
+            ZColumn::Optional
+        } else {
+            ZColumn::Required
+        },
+        value_column: if flags & 0x80 != 0 {
+            ValueColumn::Optional
+        } else {
+            ValueColumn::Required
+        },
     }
 }
 
@@ -57,7 +70,10 @@ pub fn check(data: &[u8]) {
             assert!(message.contains("fuzz.csv"), "{message}");
             let lines = text.iter().filter(|&&b| b == b'\n').count() as u64 + 1;
             if let Some(line) = e.line() {
-                assert!((1..=lines).contains(&line), "line {line} of {lines}: {message}");
+                assert!(
+                    (1..=lines).contains(&line),
+                    "line {line} of {lines}: {message}"
+                );
             }
         }
     }
@@ -71,13 +87,19 @@ fn check_cloud(cloud: &PointCloud, opts: &CsvOptions, path: &Path) {
     assert_eq!(cloud.points.len(), cloud.values.len());
     assert!(!cloud.points.is_empty(), "a loaded cloud is not empty");
     assert!(cloud.points.iter().all(|p| p.is_finite()));
-    assert!(cloud.values.iter().all(|v| v.is_finite()), "{:?}", cloud.values);
+    assert!(
+        cloud.values.iter().all(|v| v.is_finite()),
+        "{:?}",
+        cloud.values
+    );
     if !opts.skip_invalid {
         assert_eq!(cloud.skipped_rows, 0);
     }
     assert_eq!(
         cloud.skipped_messages.len(),
-        cloud.skipped_rows.min(tetcloud_io::csv::MAX_SKIPPED_MESSAGES)
+        cloud
+            .skipped_rows
+            .min(tetcloud_io::csv::MAX_SKIPPED_MESSAGES)
     );
     // Exact duplicates are always merged: no two points are equal (as f64, so 0 == -0).
     let mut keys: Vec<[u64; 3]> = cloud

@@ -4,8 +4,8 @@
 use tetcloud_geom::{DVec3, TetMesh};
 use tetcloud_order::{check_order, PowerSort, SortDirection, View};
 use tetcloud_render::{
-    render_appearance, Appearance, Camera, Image, Projection, RenderError, RenderOptions,
-    Surfaces, TransferFunction,
+    render_appearance, Appearance, Camera, Image, Projection, RenderError, RenderOptions, Surfaces,
+    TransferFunction,
 };
 
 /// The view the visibility order needs for `camera`.
@@ -79,7 +79,8 @@ pub fn check_image(image: &Image) {
             let t = image.transmittance(i, j);
             let a = image.alpha(i, j);
             assert!(
-                c.iter().all(|x| x.is_finite() && *x >= 0.0) && t.iter().all(|x| (0.0..=1.0).contains(x)),
+                c.iter().all(|x| x.is_finite() && *x >= 0.0)
+                    && t.iter().all(|x| (0.0..=1.0).contains(x)),
                 "pixel ({i}, {j}): colour {c:?}, transmittance {t:?}"
             );
             assert!((0.0..=1.0).contains(&a), "pixel ({i}, {j}): alpha {a}");

@@ -8,8 +8,8 @@ use tetcloud_delaunay::{check_delaunay, check_topology, triangulate, DelaunayErr
 use tetcloud_geom::{DVec3, TetMesh};
 use tetcloud_isosurface::{Isosurface, IsosurfaceError};
 use tetcloud_render::{
-    Band, Camera, ColorMode, Contour, Projection, RenderError, Surfaces, Transparency,
-    TransferFunction,
+    Band, Camera, ColorMode, Contour, Projection, RenderError, Surfaces, TransferFunction,
+    Transparency,
 };
 
 use crate::frame::{checked_order, render_checked, view_of};
@@ -134,7 +134,11 @@ fn check_refusal(points: &[DVec3], e: &DelaunayError) {
             .collect();
         keys.sort_unstable();
         keys.dedup();
-        assert!(keys.len() < 4 || *distinct < 4, "{message}: {} distinct", keys.len());
+        assert!(
+            keys.len() < 4 || *distinct < 4,
+            "{message}: {} distinct",
+            keys.len()
+        );
     }
 }
 
@@ -233,7 +237,10 @@ pub fn check(data: &[u8]) {
     };
     let order = checked_order(mesh, &view_of(&camera));
     let transfer = transfer(&mut input, &values);
-    let level = values.get(input.choose(values.len())).copied().unwrap_or(0.0);
+    let level = values
+        .get(input.choose(values.len()))
+        .copied()
+        .unwrap_or(0.0);
     let level = if level.is_finite() { level } else { 0.0 };
     let transparency = match input.choose(3) {
         0 => Transparency::Opacity(1.0),
@@ -247,14 +254,14 @@ pub fn check(data: &[u8]) {
         [0.0, 1.0],
     )
     .expect("a valid contour");
-    let gradients = tetcloud_gradient::vertex_gradients(
-        mesh,
-        &values,
-        tetcloud_gradient::Estimator::default(),
-    );
+    let gradients =
+        tetcloud_gradient::vertex_gradients(mesh, &values, tetcloud_gradient::Estimator::default());
     match (&gradients, non_finite) {
         (Ok(_), None) | (Err(_), Some(_)) => {}
-        (g, k) => panic!("gradients {:?} with a non-finite value at {k:?}", g.as_ref().err()),
+        (g, k) => panic!(
+            "gradients {:?} with a non-finite value at {k:?}",
+            g.as_ref().err()
+        ),
     }
     let samples = 1 + u32::from(input.u8() % 2);
     let rendered = render_checked(

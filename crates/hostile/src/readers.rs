@@ -13,7 +13,12 @@ pub const FAKE_DIR: &str = "/nonexistent-tetcloud-fuzz";
 
 /// File names for detection: the extension breaks ties when the content matches no format.
 const NAMES: &[&str] = &[
-    "fuzz.dat", "fuzz.csv", "fuzz.vtk", "fuzz.vtu", "fuzz.nrrd", "fuzz.nhdr",
+    "fuzz.dat",
+    "fuzz.csv",
+    "fuzz.vtk",
+    "fuzz.vtu",
+    "fuzz.nrrd",
+    "fuzz.nhdr",
 ];
 
 /// Value array names to ask for (those of the shipped files, and a missing one).
@@ -79,10 +84,17 @@ fn check_error(e: &ReadError, path: &Path, file: &[u8]) {
         match *at {
             Location::Line(line) => {
                 let lines = file.iter().filter(|&&b| b == b'\n').count() as u64 + 1;
-                assert!((1..=lines).contains(&line), "line {line} of {lines}: {message}");
+                assert!(
+                    (1..=lines).contains(&line),
+                    "line {line} of {lines}: {message}"
+                );
             }
             Location::Byte(offset) => {
-                assert!(offset <= file.len() as u64, "byte {offset} of {}: {message}", file.len());
+                assert!(
+                    offset <= file.len() as u64,
+                    "byte {offset} of {}: {message}",
+                    file.len()
+                );
             }
             Location::File => {}
         }
@@ -119,7 +131,10 @@ pub fn check_dataset(dataset: &Dataset) {
             for (c, t) in m.cell_types.iter().enumerate() {
                 let cell = m.cell(c);
                 assert_eq!(cell.len(), t.num_points(), "cell {c}");
-                assert!(cell.iter().all(|&v| (v as usize) < m.points.len()), "cell {c}");
+                assert!(
+                    cell.iter().all(|&v| (v as usize) < m.points.len()),
+                    "cell {c}"
+                );
             }
             if let Some(mesh) = m.to_tet_mesh() {
                 assert_eq!(mesh.tets.len(), m.num_cells());

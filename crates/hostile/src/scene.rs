@@ -118,7 +118,10 @@ pub fn check(data: &[u8]) {
         (Ok(()), Err(e)) => {
             // Only the data-dependent part (camera framing, default transfer) may fail here.
             let message = format!("{e:#}");
-            assert!(message.contains("camera"), "check passed, resolve failed: {message}");
+            assert!(
+                message.contains("camera"),
+                "check passed, resolve failed: {message}"
+            );
             return;
         }
         (Err(e), Ok(_)) => panic!("check failed but resolve passed: {e:#}"),

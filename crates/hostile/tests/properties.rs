@@ -86,8 +86,7 @@ fn apply(file: &[u8], edits: &[Edit]) -> Vec<u8> {
 fn mutated(target: &'static str) -> impl Strategy<Value = Vec<u8>> {
     let files = corpus(target);
     let n = files.len();
-    (0..n, prop::collection::vec(edit(), 0..6))
-        .prop_map(move |(k, edits)| apply(&files[k], &edits))
+    (0..n, prop::collection::vec(edit(), 0..6)).prop_map(move |(k, edits)| apply(&files[k], &edits))
 }
 
 macro_rules! target_tests {
@@ -115,7 +114,14 @@ macro_rules! target_tests {
     };
 }
 
-target_tests!(csv, csv_corpus_replays, csv_on_raw_bytes, csv_on_mutated_corpus, 300, 0x6373_7631);
+target_tests!(
+    csv,
+    csv_corpus_replays,
+    csv_on_raw_bytes,
+    csv_on_mutated_corpus,
+    300,
+    0x6373_7631
+);
 target_tests!(
     readers,
     readers_corpus_replays,

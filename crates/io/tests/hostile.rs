@@ -15,11 +15,18 @@ fn parse(name: &str, content: &[u8]) -> Result<tetcloud_io::Dataset, ReadError> 
 #[cfg(unix)]
 #[test]
 fn nrrd_data_file_that_is_a_device_is_refused() {
-    let header = b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: /dev/zero\n";
+    let header =
+        b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: /dev/zero\n";
     let e = parse("/tmp/device.nhdr", header).expect_err("a device");
-    assert!(matches!(e.problem(), Some(Problem::Unsupported { .. })), "{e:?}");
+    assert!(
+        matches!(e.problem(), Some(Problem::Unsupported { .. })),
+        "{e:?}"
+    );
     let message = e.to_string();
-    assert!(message.starts_with("/tmp/device.nhdr:6: NRRD: "), "{message}");
+    assert!(
+        message.starts_with("/tmp/device.nhdr:6: NRRD: "),
+        "{message}"
+    );
     assert!(message.contains("not a regular file"), "{message}");
 }
 
@@ -33,14 +40,21 @@ fn nrrd_gzip_bomb_is_not_inflated_past_the_data() {
     assert!(bomb.len() < 20_000, "{}", bomb.len());
     let mut file =
         b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n".to_vec();
+    // The compressed data starts right after the header's blank line.
+    let start = file.len();
     file.extend_from_slice(&bomb);
     let e = parse("bomb.nrrd", &file).expect_err("too much data");
     let message = e.to_string();
     assert!(
-        message.contains("bomb.nrrd: NRRD, byte 62: expected 8 bytes of the data"),
+        message.contains(&format!(
+            "bomb.nrrd: NRRD, byte {start}: expected 8 bytes of the data"
+        )),
         "{message}"
     );
-    assert!(message.contains("after decompression, found more"), "{message}");
+    assert!(
+        message.contains("after decompression, found more"),
+        "{message}"
+    );
 }
 
 /// An appended-data offset past the end of the file: the error names the byte where the
@@ -51,6 +65,7 @@ fn vtu_appended_offset_past_the_end_names_a_byte_in_the_file() {
     let file = br#"<?xml version="1.0"?>
 <VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt64">
 <UnstructuredGrid><Piece NumberOfPoints="4" NumberOfCells="1">
+<PointData Scalars="f"><DataArray type="Float64" Name="f" format="ascii">0 1 2 3</DataArray></PointData>
 <Points><DataArray type="Float64" NumberOfComponents="3" format="appended" offset="1000"/></Points>
 <Cells>
 <DataArray type="Int64" Name="connectivity" format="ascii">0 1 2 3</DataArray>
@@ -61,7 +76,11 @@ fn vtu_appended_offset_past_the_end_names_a_byte_in_the_file() {
 <AppendedData encoding="raw">_0123456789</AppendedData></VTKFile>
 "#;
     let e = parse("offset.vtu", file).expect_err("offset past the end");
-    let start = file.windows(2).position(|w| w == b">_").expect("appended data") as u64 + 2;
+    let start = file
+        .windows(2)
+        .position(|w| w == b">_")
+        .expect("appended data") as u64
+        + 2;
     assert!(
         matches!(e, ReadError::Format { at: tetcloud_io::Location::Byte(b), .. } if b == start),
         "{e}"
