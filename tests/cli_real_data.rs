@@ -308,7 +308,7 @@ fn info_describes_the_probes() {
         tetcloud()
             .arg("info")
             .arg(data("ctd-gulf-of-mexico/ctd_casts_1dbar.csv"))
-            .args(&CTD_COLUMNS),
+            .args(CTD_COLUMNS),
     );
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("points: 7419"), "{text}");

@@ -100,7 +100,7 @@ pub fn run(
         let angle = std::f64::consts::TAU * k as f64 / f64::from(o.frames);
         // Frame 0 is the single render's camera exactly.
         let cam = if k == 0 {
-            scene.camera.clone()
+            scene.camera
         } else {
             turned(&scene.camera, centre, angle)?
         };

@@ -202,7 +202,7 @@ impl<'m> Mpvo<'m> {
     ///
     /// # Errors
     ///
-    /// [`OrderError::BadCell`] for a constraint naming a cell that does not exist, an invalid
+    /// [`OrderError::BadConstraint`] for a constraint naming a cell that does not exist, an invalid
     /// view, or a cycle.
     pub fn order_with_constraints(
         &self,

@@ -87,6 +87,7 @@ pub fn load(
             delimiter: delimiter.map(self::delimiter).transpose()?,
             skip_invalid,
             merge_tolerance,
+            ..CsvOptions::default()
         },
         detect_csv_lattice: detect_lattice,
     };
