@@ -200,6 +200,25 @@ impl Spread {
     }
 }
 
+/// The value mapping for a scene: `requested` (the command line's `--scale-values`), else
+/// the scene's `[cloud] map`, else chosen from the data ([`choose`]). The command line and
+/// the Python package both take it, so they map alike.
+///
+/// # Errors
+/// As [`choose`].
+pub fn choose_for_scene(
+    values: &[f64],
+    requested: Option<MapName>,
+    scene: &crate::scene::SceneFile,
+) -> anyhow::Result<Choice> {
+    let (requested, source) = match (requested, scene.map_name()) {
+        (Some(m), _) => (Some(m), "--scale-values"),
+        (None, Some(m)) => (Some(m), "[cloud] map of the scene file"),
+        (None, None) => (None, ""),
+    };
+    choose(values, requested, source)
+}
+
 /// The mapping for `values` (finite, at least one): `requested` if given (named in the
 /// reason as coming from `source`), otherwise the automatic choice of the module doc.
 ///

@@ -211,20 +211,6 @@ pub(crate) fn render_frame(
     ))
 }
 
-/// The value mapping: `--scale-values`, else the scene's `[cloud] map`, else automatic.
-fn choose_mapping(
-    args: &RenderArgs,
-    scene_file: &scene::SceneFile,
-    values: &[f64],
-) -> anyhow::Result<mapping::Choice> {
-    let (requested, source) = match (args.scale_values, scene_file.map_name()) {
-        (Some(m), _) => (Some(m), "--scale-values"),
-        (None, Some(m)) => (Some(m), "[cloud] map of the scene file"),
-        (None, None) => (None, ""),
-    };
-    mapping::choose(values, requested, source)
-}
-
 /// A mapping that would show more of linearly mapped heavy-tailed values, for the coverage
 /// warning.
 fn mapping_fix(choice: &mapping::Choice, values: &[f64]) -> Option<String> {
@@ -258,7 +244,7 @@ fn run_in_pool(
     }
     let prepared = crate::prepare::finish(read, &args.input.path)?;
     let values = prepared.values();
-    let choice = choose_mapping(args, scene_file, values)?;
+    let choice = mapping::choose_for_scene(values, args.scale_values, scene_file)?;
     eprintln!("{}", choice.reason);
     let map = choice.map;
     let mapped = map.apply(values);

@@ -159,23 +159,40 @@ impl Job {
             lo = lo.min(p);
             hi = hi.max(p);
         }
+        // The command line's defaults: the value mapping, and the default bands from the
+        // volume-weighted quantiles of the mapped values (without the legend's framing strip:
+        // the package draws no annotations, as `tetcloud render --no-annotations`).
+        let choice = tetcloud_cli::mapping::choose_for_scene(values, None, &self.file.file)
+            .with_context(|| self.file.context.clone())?;
+        let map = choice.map;
+        let mapped = map.apply(values);
+        let weights = tetcloud_cli::dataset::vertex_volumes(mesh);
         let resolved = self
             .file
             .file
-            .resolve(&tetcloud_cli::scene::DataSummary { lo, hi, values })
+            .resolve_with(
+                &tetcloud_cli::scene::DataSummary { lo, hi, values },
+                &tetcloud_cli::scene::Defaults {
+                    map,
+                    framing: tetcloud_cli::scene::Framing::default(),
+                    weights: Some(&weights),
+                },
+            )
             .with_context(|| self.file.context.clone())?;
-        let (vmin, vmax) = values
+        let (vmin, vmax) = mapped
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
                 (a.min(v), b.max(v))
             });
-        let surfaces = tetcloud_cli::surfaces::surfaces(&resolved, [vmin, vmax])
-            .with_context(|| self.file.context.clone())?;
+        let range = if vmin <= vmax { [vmin, vmax] } else { [0.0, 1.0] };
+        let surfaces =
+            tetcloud_cli::surfaces::surfaces_mapped(&resolved, range, &|v| map.forward(v))
+                .with_context(|| self.file.context.clone())?;
         let gradients = if resolved.contours.is_empty() {
             None
         } else {
             Some(
-                vertex_gradients(mesh, values, Estimator::default())
+                vertex_gradients(mesh, &mapped, Estimator::default())
                     .context("cannot estimate the vertex gradients for the contours' normals")?,
             )
         };
@@ -199,7 +216,7 @@ impl Job {
             samples: resolved.samples,
             ..RenderOptions::default()
         };
-        let out = render_appearance(mesh, values, &order.cells, cam, &look, &options, None)
+        let out = render_appearance(mesh, &mapped, &order.cells, cam, &look, &options, None)
             .context("cannot render")?;
         Ok((
             Frame {

@@ -78,7 +78,8 @@ def scene_file(tmp_path):
 
 def cli_render(cli, tmp_path, data, *extra):
     exr, png = tmp_path / "cli.exr", tmp_path / "cli.png"
-    run_cli(cli, "render", data, "--exr", exr, "-o", png, *extra)
+    # The package draws no annotations (legend, axes) on its PNGs.
+    run_cli(cli, "render", data, "--exr", exr, "-o", png, "--no-annotations", *extra)
     return read_exr(exr), png.read_bytes()
 
 
@@ -103,9 +104,11 @@ def test_same_pixels_as_the_cli_exr(cli, tmp_path, scene_file):
 
 def test_default_scene_matches_the_cli_on_a_lattice_csv(cli, tmp_path):
     """No scene file: the camera frames the data, the transfer function comes from the
-    values. The CLI reads a lattice CSV as scattered rows, in file order."""
+    values (mapping and volume-weighted quantiles as the CLI chooses them). The CLI is told
+    to triangulate the lattice CSV's rows (`--delaunay`, as the package does) and to leave
+    the annotations' framing strip out (the package draws none)."""
     data = DATA / "torus_lattice.csv"
-    expected, _ = cli_render(cli, tmp_path, data)
+    expected, _ = cli_render(cli, tmp_path, data, "--delaunay")
     ds = tetcloud.load(data, detect_lattice=False)
     assert ds.kind == "points"
     img = tetcloud.render(ds)
