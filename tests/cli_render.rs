@@ -487,3 +487,45 @@ fn help_says_what_the_command_reads() {
         "{help}"
     );
 }
+
+/// `--check` proves what the picture rests on and says so: for scattered points the
+/// Delaunay validators and the face-by-face order check, for a lattice the order check of its
+/// boxes; the picture is the one without `--check`.
+#[test]
+fn check_proves_the_mesh_and_the_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = root("tests/small.toml");
+    for (input, cells) in [("torus.csv", "tetrahedron"), ("torus_lattice.csv", "box")] {
+        let (checked, plain) = (dir.path().join("c.exr"), dir.path().join("p.exr"));
+        let out = run_ok(tetcloud().args([
+            "render",
+            s(&data(input)),
+            "--scene",
+            s(&scene),
+            "--check",
+            "--exr",
+            s(&checked),
+        ]));
+        let err = stderr(&out);
+        let delaunay = err.contains("check: Delaunay tetrahedralization valid");
+        assert_eq!(delaunay, cells == "tetrahedron", "{input}: {err}");
+        assert!(
+            err.contains(&format!(
+                "check: visibility order exact for this view (every {cells} once"
+            )),
+            "{input}: {err}"
+        );
+        run_ok(tetcloud().args([
+            "render",
+            s(&data(input)),
+            "--scene",
+            s(&scene),
+            "--exr",
+            s(&plain),
+        ]));
+        assert_eq!(
+            std::fs::read(&checked).unwrap(),
+            std::fs::read(&plain).unwrap()
+        );
+    }
+}

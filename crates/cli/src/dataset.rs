@@ -335,6 +335,54 @@ impl Prepared {
         vertex_volumes(self.drawable())
     }
 
+    /// `render --check`: proves, with exact predicates, what the picture rests on, and
+    /// returns one line per proof with its time. A Delaunay tetrahedralization is validated
+    /// (topology, positive orientation, Euler's relation, empty spheres, convex hull); for
+    /// every kind of cells, `order` (front to back for `camera`) is verified face by face:
+    /// every cell once, and across every interior face the cell on the eye's side first.
+    ///
+    /// # Errors
+    ///
+    /// The first check that fails, naming it (a bug: please report it).
+    pub fn verify(&self, camera: &Camera, order: &[u32]) -> anyhow::Result<Vec<String>> {
+        let view = view_of(camera)?;
+        let front = SortDirection::FrontToBack;
+        let mut proven = Vec::new();
+        let secs = |t: Instant| t.elapsed().as_secs_f64();
+        if let Cells::Delaunay(mesh) = &self.cells {
+            let t = Instant::now();
+            tetcloud_delaunay::check_topology(mesh)
+                .context("the mesh failed its topology check (a bug: please report it)")?;
+            tetcloud_delaunay::check_delaunay(mesh)
+                .context("the mesh failed its Delaunay check (a bug: please report it)")?;
+            proven.push(format!(
+                "check: Delaunay tetrahedralization valid (topology, orientation, Euler, empty \
+                 spheres, convex hull; {} tets) in {:.3} s",
+                mesh.num_tets(),
+                secs(t)
+            ));
+        }
+        let t = Instant::now();
+        match &self.cells {
+            Cells::Delaunay(mesh) => tetcloud_order::check_order(mesh, &view, order, front)
+                .context("the visibility order failed its check (a bug: please report it)")?,
+            Cells::Tets { cells, .. } | Cells::Lattice(cells) => {
+                tetcloud_order::check_cell_order(cells, &view, order, front)
+                    .context("the visibility order failed its check (a bug: please report it)")?;
+            }
+        }
+        proven.push(format!(
+            "check: visibility order exact for this view (every {} once, every interior face \
+             crossed from the eye's side first) in {:.3} s",
+            match self.cells {
+                Cells::Lattice(_) => "box",
+                _ => "tetrahedron",
+            },
+            secs(t)
+        ));
+        Ok(proven)
+    }
+
     /// The view-independent part of the visibility order (circumspheres, boundary check).
     ///
     /// # Errors
@@ -588,6 +636,15 @@ fn mesh_tets(m: &mut UnstructuredMesh) -> (TetMesh, SplitCounts, usize) {
     )
 }
 
+/// The order crate's view of `camera`'s eye (or direction, orthographically).
+fn view_of(camera: &Camera) -> anyhow::Result<View> {
+    match camera.projection() {
+        Projection::Perspective { .. } => View::perspective(camera.eye()),
+        Projection::Orthographic { .. } => View::orthographic(camera.forward()),
+    }
+    .context("invalid view for the visibility order")
+}
+
 /// The view-independent part of ordering, per kind of cells.
 pub enum Orderer<'a> {
     /// Delaunay meshes.
@@ -616,11 +673,7 @@ impl Orderer<'_> {
     ///
     /// An invalid view, or a visibility cycle (naming its cells).
     pub fn order(&self, camera: &Camera) -> anyhow::Result<Ordered> {
-        let view = match camera.projection() {
-            Projection::Perspective { .. } => View::perspective(camera.eye()),
-            Projection::Orthographic { .. } => View::orthographic(camera.forward()),
-        }
-        .context("invalid view for the visibility order")?;
+        let view = view_of(camera)?;
         let front = SortDirection::FrontToBack;
         let cannot = "cannot order the cells for this view";
         match self {

@@ -104,7 +104,7 @@ pub fn run(
         } else {
             turned(&scene.camera, centre, angle)?
         };
-        let (out, _note, order, frame) = render_frame(setup, &cam, None)?;
+        let (out, _order, order, frame) = render_frame(setup, &cam, None)?;
         render_s.push(frame);
         order_s.push(order);
         if let Some(w) = coverage::check(&out.image, &out.stats, &cam, hints) {

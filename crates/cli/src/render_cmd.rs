@@ -86,6 +86,11 @@ pub struct RenderArgs {
     /// Print the time of each phase; the `render:` line is the frame itself.
     #[arg(long)]
     pub timings: bool,
+    /// Prove what the picture rests on, with exact predicates, and say what was proven and
+    /// what it cost: a Delaunay tetrahedralization's validity (empty spheres, orientation,
+    /// topology, hull), and the visibility order for this view face by face (any cells).
+    #[arg(long)]
+    pub check: bool,
     /// The paper's approximate mode: a tetrahedron inside one band is integrated exactly only
     /// through its thickest point and interpolated across its projection (Shirley–Tuchman);
     /// others are exact. On the paper's scene: RMSE 0.8/255, at most 10/255 (README).
@@ -179,13 +184,13 @@ pub(crate) struct FrameSetup<'a> {
 }
 
 /// One frame for `cam`: the visibility order (for the rays that are drawn: the supersampled
-/// camera's) and the render; returns the output, the order's note (a non-convex boundary,
-/// warped faces) and the order's and the whole frame's seconds.
+/// camera's) and the render; returns the output, the order (with its note: a non-convex
+/// boundary, warped faces) and the order's and the whole frame's seconds.
 pub(crate) fn render_frame(
     setup: &FrameSetup<'_>,
     cam: &Camera,
     progress: Option<&dyn tetcloud_render::Progress>,
-) -> anyhow::Result<(Rendered, Option<String>, f64, f64)> {
+) -> anyhow::Result<(Rendered, crate::dataset::Ordered, f64, f64)> {
     let frame_start = Instant::now();
     let n = setup.options.samples.max(1);
     let fine = cam
@@ -203,12 +208,7 @@ pub(crate) fn render_frame(
         progress,
     )
     .context("cannot render")?;
-    Ok((
-        out,
-        order.note,
-        order_s,
-        frame_start.elapsed().as_secs_f64(),
-    ))
+    Ok((out, order, order_s, frame_start.elapsed().as_secs_f64()))
 }
 
 /// A mapping that would show more of linearly mapped heavy-tailed values, for the coverage
@@ -389,10 +389,15 @@ fn run_in_pool(
     let (fine_w, fine_h) = (cam.width() * scene.samples, cam.height() * scene.samples);
     bar.set_length(u64::from(fine_w.div_ceil(ts) * fine_h.div_ceil(ts)));
     let progress = TileBar(bar);
-    let (out, note, order_s, frame_s) = render_frame(&setup, cam, Some(&progress))?;
+    let (out, order, order_s, frame_s) = render_frame(&setup, cam, Some(&progress))?;
     progress.0.finish_and_clear();
-    if let Some(note) = note {
+    if let Some(note) = &order.note {
         eprintln!("{note}");
+    }
+    if args.check {
+        for line in prepared.data.verify(cam, &order.cells)? {
+            eprintln!("{line}");
+        }
     }
     if let Some(w) = coverage::check(&out.image, &out.stats, cam, &hints) {
         eprintln!("warning: {w}");
