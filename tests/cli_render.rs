@@ -529,3 +529,47 @@ fn check_proves_the_mesh_and_the_order() {
         );
     }
 }
+
+/// `--max-memory`: a point set whose estimate exceeds it is refused before the
+/// triangulation, with the estimate and the limit, and nothing is written; a bad size is
+/// refused by name.
+#[test]
+fn max_memory_refuses_before_the_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("x.png");
+    let err = run_fails(
+        tetcloud().args([
+            "render",
+            s(&data("torus.csv")),
+            "--max-memory",
+            "15M",
+            "-o",
+            s(&png),
+        ]),
+        1,
+    );
+    assert!(err.contains("3000 points need about"), "{err}");
+    assert!(err.contains("more than the 15 MiB of --max-memory"), "{err}");
+    assert!(!png.exists());
+    let err = run_fails(
+        tetcloud().args([
+            "render",
+            s(&data("torus.csv")),
+            "--max-memory",
+            "lots",
+            "-o",
+            s(&png),
+        ]),
+        2,
+    );
+    assert!(err.contains("expected a memory size"), "{err}");
+    run_ok(tetcloud().args([
+        "render",
+        s(&data("torus.csv")),
+        "--max-memory",
+        "1G",
+        "-o",
+        s(&png),
+    ]));
+    assert!(png.exists());
+}

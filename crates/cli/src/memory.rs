@@ -53,6 +53,78 @@ fn gib(bytes: u128) -> f64 {
     bytes as f64 / f64::from(1u32 << 30)
 }
 
+/// Peak bytes per point of `tetcloud render` on scattered points, apart from the image: the
+/// file's bytes, the cloud, the Delaunay tetrahedralization (about 6.75 cells of 32 bytes per
+/// point), the power sort's per-cell keys and the values. Measured: 1230 bytes per point on
+/// 300k random points (maximum resident set, 16² image); rounded up.
+pub const RENDER_BYTES_PER_POINT: u64 = 1300;
+
+/// Parses a memory size: bytes, or a number with `K`, `M`, `G` or `T` (powers of 1024,
+/// optionally followed by `B` or `iB`), e.g. `512M`, `8G`, `1.5GiB`.
+///
+/// # Errors
+/// A sentence naming the text when it is not such a size.
+pub fn parse_size(text: &str) -> Result<u64, String> {
+    let t = text.trim();
+    let digits = t
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(t.len());
+    let (number, unit) = t.split_at(digits);
+    let scale: u64 = match unit.trim().to_ascii_uppercase().as_str() {
+        "" | "B" => 1,
+        "K" | "KB" | "KIB" => 1 << 10,
+        "M" | "MB" | "MIB" => 1 << 20,
+        "G" | "GB" | "GIB" => 1 << 30,
+        "T" | "TB" | "TIB" => 1 << 40,
+        _ => {
+            return Err(format!(
+                "expected a memory size such as 512M or 8G, found {text:?}"
+            ))
+        }
+    };
+    match number.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 && v * (scale as f64) < u64::MAX as f64 => {
+            Ok((v * scale as f64) as u64)
+        }
+        _ => Err(format!(
+            "expected a positive memory size such as 512M or 8G, found {text:?}"
+        )),
+    }
+}
+
+/// A size for people: MiB below a GiB, else GiB with one decimal.
+fn size_text(bytes: u128) -> String {
+    if bytes < 1 << 30 {
+        format!("{:.0} MiB", bytes as f64 / f64::from(1u32 << 20))
+    } else {
+        format!("{:.1} GiB", gib(bytes))
+    }
+}
+
+/// Refuses `points` scattered points whose estimated peak ([`RENDER_BYTES_PER_POINT`] each,
+/// plus `image` bytes) exceeds `limit`, before any of it is allocated.
+///
+/// # Errors
+/// A sentence with the estimate, the limit and where the limit came from.
+pub fn check_points_memory(
+    points: usize,
+    image: u128,
+    limit: Option<(u64, &str)>,
+) -> anyhow::Result<()> {
+    let need = points as u128 * u128::from(RENDER_BYTES_PER_POINT) + image;
+    if let Some((limit, source)) = limit {
+        if need > u128::from(limit) {
+            bail!(
+                "{points} points need about {} to tetrahedralize, order and render ({RENDER_BYTES_PER_POINT} bytes per point plus {} for the image), more than the {} of {source}; use fewer points or a smaller image, or raise --max-memory",
+                size_text(need),
+                size_text(image),
+                size_text(u128::from(limit))
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Refuses an image whose estimated memory ([`image_bytes`]) exceeds `available` (when
 /// known) or what a single allocation can address.
 ///
@@ -80,9 +152,9 @@ pub fn check_image_memory(
     if let Some(avail) = available {
         if need > u128::from(avail) {
             bail!(
-                "{what} needs about {:.1} GiB of memory, but only {:.1} GiB is available; make it smaller (camera.width, camera.height{})",
-                gib(need),
-                gib(u128::from(avail)),
+                "{what} needs about {} of memory, but only {} is available; make it smaller (camera.width, camera.height{})",
+                size_text(need),
+                size_text(u128::from(avail)),
                 if samples > 1 { ", samples" } else { "" }
             );
         }
@@ -93,6 +165,30 @@ pub fn check_image_memory(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sizes_parse_with_units_and_bad_ones_are_named() {
+        assert_eq!(parse_size("1024"), Ok(1024));
+        assert_eq!(parse_size("512M"), Ok(512 << 20));
+        assert_eq!(parse_size("8G"), Ok(8 << 30));
+        assert_eq!(parse_size("1.5GiB"), Ok(3 << 29));
+        assert_eq!(parse_size(" 2 kb"), Ok(2048));
+        for bad in ["", "G", "-1G", "0", "12Q", "nanG", "1e400"] {
+            let e = parse_size(bad).unwrap_err();
+            assert!(e.contains(&format!("{bad:?}")), "{e}");
+        }
+    }
+
+    #[test]
+    fn points_over_the_limit_are_refused_with_the_estimate() {
+        assert!(check_points_memory(1000, 0, Some((2_000_000, "x"))).is_ok());
+        assert!(check_points_memory(1000, 0, None).is_ok());
+        let e = check_points_memory(1_000_000, 1 << 30, Some((1 << 30, "--max-memory")))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("1000000 points need about 2.2 GiB"), "{e}");
+        assert!(e.contains("1.0 GiB of --max-memory"), "{e}");
+    }
 
     #[test]
     fn estimate_counts_frame_samples_and_encoders() {

@@ -86,6 +86,10 @@ pub struct RenderArgs {
     /// Print the time of each phase; the `render:` line is the frame itself.
     #[arg(long)]
     pub timings: bool,
+    /// The most memory to use, e.g. `8G` or `512M` (default: the machine's available
+    /// memory). Points and images whose estimate exceeds it are refused before the work.
+    #[arg(long, value_name = "SIZE", value_parser = memory::parse_size)]
+    pub max_memory: Option<u64>,
     /// Prove what the picture rests on, with exact predicates, and say what was proven and
     /// what it cost: a Delaunay tetrahedralization's validity (empty spheres, orientation,
     /// topology, hull), and the visibility order for this view face by face (any cells).
@@ -158,19 +162,41 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         None => scene_file.samples()?,
     };
     let (width, height) = scene_file.image_size();
+    let limit = match args.max_memory {
+        Some(m) => Some((m, "--max-memory")),
+        None => memory::available_bytes().map(|a| (a, "the machine's available memory")),
+    };
     memory::check_image_memory(
         width,
         height,
         samples,
         (args.output.is_some(), args.exr.is_some()),
-        memory::available_bytes(),
+        limit.map(|(m, _)| m),
     )?;
+    let budget = Budget {
+        image: memory::image_bytes(
+            width,
+            height,
+            samples,
+            args.output.is_some(),
+            args.exr.is_some(),
+        ),
+        limit,
+    };
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = args.threads {
         pool = pool.num_threads(n);
     }
     let pool = pool.build().context("cannot start worker threads")?;
-    pool.install(|| run_in_pool(args, &scene_file, samples))
+    pool.install(|| run_in_pool(args, &scene_file, samples, &budget))
+}
+
+/// What the memory check before the triangulation needs.
+struct Budget {
+    /// The image's estimated bytes.
+    image: u128,
+    /// The limit and where it came from.
+    limit: Option<(u64, &'static str)>,
 }
 
 /// Everything a frame needs besides the camera.
@@ -228,8 +254,12 @@ fn run_in_pool(
     args: &RenderArgs,
     scene_file: &scene::SceneFile,
     samples: u32,
+    budget: &Budget,
 ) -> anyhow::Result<()> {
     let read = crate::prepare::read(&args.input, &args.shape)?;
+    if let tetcloud_io::Dataset::Points(cloud) = &read.input.data {
+        memory::check_points_memory(cloud.points.len(), budget.image, budget.limit)?;
+    }
     // Points without z, or all in one plane: the planar path (a map with isolines).
     if let tetcloud_io::Dataset::Points(cloud) = &read.input.data {
         if let Some(frame) = crate::planar_cmd::detect(cloud) {
