@@ -549,7 +549,10 @@ fn max_memory_refuses_before_the_work() {
         1,
     );
     assert!(err.contains("3000 points need about"), "{err}");
-    assert!(err.contains("more than the 15 MiB of --max-memory"), "{err}");
+    assert!(
+        err.contains("more than the 15 MiB of --max-memory"),
+        "{err}"
+    );
     assert!(!png.exists());
     let err = run_fails(
         tetcloud().args([
