@@ -255,7 +255,12 @@ pub fn report(args: &InfoArgs, p: &Prepared, info: &Info) -> String {
         );
     }
     let _ = writeln!(s, "{}", info.mapping.reason);
-    let _ = writeln!(s, "hull volume: {} (shown units)", short(info.hull_volume));
+    let volume = if info.tets == 0 {
+        "volume"
+    } else {
+        "hull volume"
+    };
+    let _ = writeln!(s, "{volume}: {} (shown units)", short(info.hull_volume));
     let pct = |v: &[f64]| -> String {
         QUALITY_PERCENTILES
             .iter()
@@ -264,23 +269,28 @@ pub fn report(args: &InfoArgs, p: &Prepared, info: &Info) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let _ = writeln!(
-        s,
-        "tetrahedra: {} ({} too flat to measure); smallest dihedral angle {}°",
-        info.tets,
-        info.flat,
-        short(info.min_dihedral)
-    );
-    let _ = writeln!(
-        s,
-        "  per-tetrahedron min dihedral angle (degrees) {}",
-        pct(&info.dihedral_percentiles)
-    );
-    let _ = writeln!(
-        s,
-        "  radius ratio 3·r_in/R_circ (1 = regular) {}",
-        pct(&info.radius_ratio_percentiles)
-    );
+    if info.tets == 0 {
+        // A lattice's boxes: no tetrahedra to measure.
+        let _ = writeln!(s, "{}: {}", p.data.cell_name(), p.data.num_cells());
+    } else {
+        let _ = writeln!(
+            s,
+            "tetrahedra: {} ({} too flat to measure); smallest dihedral angle {}°",
+            info.tets,
+            info.flat,
+            short(info.min_dihedral)
+        );
+        let _ = writeln!(
+            s,
+            "  per-tetrahedron min dihedral angle (degrees) {}",
+            pct(&info.dihedral_percentiles)
+        );
+        let _ = writeln!(
+            s,
+            "  radius ratio 3·r_in/R_circ (1 = regular) {}",
+            pct(&info.radius_ratio_percentiles)
+        );
+    }
     let _ = writeln!(s, "suggested: {}", suggestion(args, p, info));
     s
 }
