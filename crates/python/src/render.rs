@@ -184,7 +184,11 @@ impl Job {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
                 (a.min(v), b.max(v))
             });
-        let range = if vmin <= vmax { [vmin, vmax] } else { [0.0, 1.0] };
+        let range = if vmin <= vmax {
+            [vmin, vmax]
+        } else {
+            [0.0, 1.0]
+        };
         let surfaces =
             tetcloud_cli::surfaces::surfaces_mapped(&resolved, range, &|v| map.forward(v))
                 .with_context(|| self.file.context.clone())?;
