@@ -37,6 +37,9 @@ struct BoundaryFace {
 pub(crate) enum Located {
     /// A cell in conflict with the point.
     Conflict(u32),
+    /// The walk did not end within its step budget (only with predicates that are not exact,
+    /// which the input checks exclude: a bug).
+    Lost,
     /// The point coincides with this vertex.
     Duplicate(u32),
 }
@@ -104,15 +107,16 @@ impl<'a> Builder<'a> {
     }
 
     /// Inserts vertex `v`. Returns the vertex it coincides with, if any (then nothing
-    /// changes).
-    pub(crate) fn insert(&mut self, v: u32) -> Option<u32> {
+    /// changes); `Err(())` when the point location walk did not end (see [`Located::Lost`]).
+    pub(crate) fn insert(&mut self, v: u32) -> Result<Option<u32>, ()> {
         let p = self.pts[v as usize];
         match self.locate(p) {
-            Located::Duplicate(w) => Some(w),
+            Located::Lost => Err(()),
+            Located::Duplicate(w) => Ok(Some(w)),
             Located::Conflict(t) => {
                 self.find_cavity(t, v);
                 self.fill_cavity();
-                None
+                Ok(None)
             }
         }
     }
@@ -128,7 +132,16 @@ impl<'a> Builder<'a> {
             t = self.tds.cells[t as usize].n[k];
         }
         let mut prev = INFINITE;
+        // Bounded work: with exact predicates the stochastic walk ends with probability 1,
+        // typically within tens of steps; a walk longer than a pass over every cell (plus
+        // slack) is reported instead of looping (it took a subnormal coordinate, now refused,
+        // to make one cycle).
+        let mut budget = 4 * self.tds.cells.len() + 1024;
         loop {
+            if budget == 0 {
+                return Located::Lost;
+            }
+            budget -= 1;
             let tv = self.tds.cells[t as usize].v;
             if tv.contains(&INFINITE) {
                 // Entered through its finite face, which p is strictly beyond.

@@ -109,6 +109,13 @@ pub enum DelaunayError {
         /// The offending coordinate.
         value: f64,
     },
+    /// The point location walk for a point did not end within its step budget (a bug, since
+    /// the input checks leave only exact predicates: please report the input).
+    #[error("locating point {index} did not end within its step budget (a bug: please report the input)")]
+    LocationDidNotEnd {
+        /// Index of the point in the input.
+        index: usize,
+    },
     /// More points than 32-bit vertex ids can address.
     #[error("{count} points exceed the supported maximum of {max}")]
     TooManyPoints {
@@ -217,8 +224,14 @@ pub fn triangulate_with_progress(
     let mut builder = insert::Builder::new(&sorted, extent, n * 7 + 64);
     let mut dup_of: Vec<(u32, u32)> = Vec::new();
     for v in 4..n as u32 {
-        if let Some(w) = builder.insert(v) {
-            dup_of.push((v, w));
+        match builder.insert(v) {
+            Ok(Some(w)) => dup_of.push((v, w)),
+            Ok(None) => {}
+            Err(()) => {
+                return Err(DelaunayError::LocationDidNotEnd {
+                    index: order[v as usize] as usize,
+                })
+            }
         }
         if v % 16384 == 0 {
             progress(v as usize, n);

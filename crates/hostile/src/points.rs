@@ -122,6 +122,11 @@ fn values(input: &mut Input<'_>, points: &[DVec3]) -> Vec<f64> {
 fn check_refusal(points: &[DVec3], e: &DelaunayError) {
     let message = e.to_string();
     assert!(!message.is_empty());
+    // A walk that does not end is a bug, not a refusal.
+    assert!(
+        !matches!(e, DelaunayError::LocationDidNotEnd { .. }),
+        "{message}"
+    );
     let non_finite = points.iter().position(|p| !p.is_finite());
     match e {
         DelaunayError::NonFinite { index, .. } => assert_eq!(Some(*index), non_finite),
