@@ -184,3 +184,37 @@ fn errors_leave_no_output() {
         "only flat.csv"
     );
 }
+
+/// Lattices are contoured on their boxes split by the odd/even rule (neighbouring boxes split
+/// their shared face alike): the torus lattice's level set is one closed 2-manifold of genus
+/// 1, and an NRRD file is read as the other commands read it.
+#[test]
+fn lattices_are_contoured_on_their_split_boxes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("torus.ply");
+    let o = run_ok(
+        tetcloud()
+            .arg("contour")
+            .arg(data("torus_lattice.csv"))
+            .args(["--level", "0.5", "-o"])
+            .arg(&out),
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    // 16³ boxes, five tetrahedra each.
+    assert!(err.contains("4913 points -> 20480 tetrahedra"), "{err}");
+    assert!(
+        err.contains("closed 2-manifold (Euler characteristic 0), 1 component"),
+        "{err}"
+    );
+    let nrrd = dir.path().join("bucky.obj");
+    let o = run_ok(
+        tetcloud()
+            .arg("contour")
+            .arg(data("bucky/Bucky.nhdr"))
+            .args(["--level", "150", "-o"])
+            .arg(&nrrd),
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("32768 points -> 148955 tetrahedra"), "{err}");
+    assert!(nrrd.exists());
+}

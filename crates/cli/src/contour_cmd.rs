@@ -1,19 +1,22 @@
-//! `tetcloud contour`: load a point cloud, tetrahedralize it as `tetcloud mesh` does, extract
-//! isosurfaces by marching tetrahedra and write them as PLY, VTP or OBJ. The tetrahedralization
-//! shows a progress bar for big inputs on a terminal (as in `tetcloud mesh`).
+//! `tetcloud contour`: read any input and make its tetrahedra as `tetcloud mesh` does (a point
+//! cloud's Delaunay tetrahedralization, a grid's or mesh file's tetrahedra, a lattice's boxes
+//! split by the odd/even rule so that neighbouring boxes agree), extract isosurfaces by
+//! marching tetrahedra and write them as PLY, VTP or OBJ. The tetrahedralization shows a
+//! progress bar for big inputs on a terminal (as in `tetcloud mesh`).
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use clap::{Args, ValueEnum};
-use tetcloud_delaunay::triangulate_with_progress;
+use tetcloud_geom::TetMesh;
 use tetcloud_io::surface::{write_surface, SurfaceFormat, SurfaceView};
 use tetcloud_isosurface::{ExtractOptions, Isosurface, Ties, Topology};
 
 pub use crate::input::GradientArg;
 
-use crate::input::{load_points, InputArgs};
+use crate::dataset::{self, Cells};
+use crate::input::InputArgs;
 use crate::progress::Progress;
 
 /// What to do with vertices whose value equals an isovalue exactly.
@@ -93,19 +96,36 @@ pub fn run(args: &ContourArgs) -> anyhow::Result<()> {
         anyhow::bail!("the isovalue {c} is not a finite number");
     }
     let t_load = Instant::now();
-    let mut cloud = load_points(&args.input)?;
+    let input = dataset::read(&args.input)?;
     let load_time = t_load.elapsed();
-
-    let bar = Progress::new(cloud.points.len() as u64, "tetrahedralizing");
-    let points = std::mem::take(&mut cloud.points);
-    let tri = triangulate_with_progress(points, &mut |done, _| bar.set(done as u64))
-        .with_context(|| format!("cannot tetrahedralize {}", args.input.path.display()))?;
+    let n = match &input.data {
+        tetcloud_io::Dataset::Points(cloud) => cloud.points.len(),
+        _ => 0,
+    };
+    let bar = Progress::new(n as u64, "tetrahedralizing");
+    let prepared = dataset::prepare_with(
+        input,
+        &args.input.path,
+        &mut |done, _| bar.set(done as u64),
+        true,
+    )?;
     bar.finish();
-    let values: Vec<f64> = tri
-        .input_index
-        .iter()
-        .map(|&i| cloud.values[i as usize])
-        .collect();
+    let split;
+    let mesh: &TetMesh = match &prepared.cells {
+        Cells::Delaunay(m) | Cells::Tets { mesh: m, .. } => m,
+        Cells::Lattice(c) => {
+            let boxes = c
+                .lattice_cells()
+                .context("internal error: a lattice without its boxes")?;
+            let tets = (0..boxes.all_corners().len())
+                .flat_map(|b| boxes.five_tets(b))
+                .collect();
+            split = TetMesh::from_tets(prepared.points().to_vec(), tets);
+            &split
+        }
+    };
+    let values = &prepared.values;
+    let value_name = &prepared.value_name;
     let (lo, hi) = values
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
@@ -116,7 +136,7 @@ pub fn run(args: &ContourArgs) -> anyhow::Result<()> {
             eprintln!(
                 "warning: level {c} is outside the data range [{lo}, {hi}] of \"{}\": its \
                  surface is empty",
-                cloud.value_name
+                value_name
             );
         }
     }
@@ -130,7 +150,7 @@ pub fn run(args: &ContourArgs) -> anyhow::Result<()> {
         },
     };
     // No bar here: extraction takes a fraction of a second even on a million tetrahedra.
-    let surface = Isosurface::extract_with(&tri.mesh, &values, &args.levels, &options)
+    let surface = Isosurface::extract_with(mesh, values, &args.levels, &options)
         .context("cannot extract the isosurface")?;
     let extract_time = t_extract.elapsed();
 
@@ -141,7 +161,7 @@ pub fn run(args: &ContourArgs) -> anyhow::Result<()> {
             positions: &surface.positions,
             normals: &surface.normals,
             values: &surface.values,
-            value_name: &cloud.value_name,
+            value_name,
             triangles: &surface.triangles,
         },
     )?;
@@ -149,8 +169,8 @@ pub fn run(args: &ContourArgs) -> anyhow::Result<()> {
 
     eprintln!(
         "{} points -> {} tetrahedra -> {} level{}",
-        tri.mesh.num_vertices(),
-        tri.mesh.num_tets(),
+        mesh.num_vertices(),
+        mesh.num_tets(),
         args.levels.len(),
         if args.levels.len() == 1 { "" } else { "s" }
     );
@@ -172,10 +192,10 @@ pub fn run(args: &ContourArgs) -> anyhow::Result<()> {
     if args.timings {
         let secs = |d: Duration| d.as_secs_f64();
         println!("load: {:.6} s", secs(load_time));
-        println!(
-            "triangulate: {:.6} s",
-            secs(tri.sort_time + tri.insert_time)
-        );
+        match prepared.delaunay_times {
+            Some((sort, insert)) => println!("triangulate: {:.6} s", secs(sort + insert)),
+            None => println!("{}: {:.6} s", prepared.mesh_step, secs(prepared.mesh_time)),
+        }
         println!("extract: {:.6} s", secs(extract_time));
         println!("write: {:.6} s", secs(write_time));
     }
