@@ -113,3 +113,43 @@ fn probe_reports_bad_queries() {
     assert!(err.contains("q.csv:3:2:"), "{err}");
     assert_eq!(files_in(dir.path()), ["q.csv"]);
 }
+
+/// A lattice (a CSV of complete lattice rows, as any lattice file) is probed on its boxes
+/// split by the odd/even rule: a linear field comes back exactly, gradient included.
+#[test]
+fn a_lattice_is_probed_on_its_split_boxes() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("grid.csv");
+    let mut text = String::from("x,y,z,f\n");
+    for k in 0..3 {
+        for j in 0..4 {
+            for i in 0..3 {
+                let (x, y, z) = (f64::from(i) * 0.5, f64::from(j), f64::from(k) * 2.0);
+                text += &format!("{x},{y},{z},{}\n", x + 2.0 * y - 3.0 * z);
+            }
+        }
+    }
+    std::fs::write(&csv, text).unwrap();
+    let o = run_ok(tetcloud().arg("probe").arg(&csv).args([
+        "--at",
+        "0.3,1.7,2.9",
+        "--at",
+        "0.9,2.2,0.4",
+    ]));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("complete 3x4x3 lattice"), "{err}");
+    let out = String::from_utf8_lossy(&o.stdout);
+    let rows: Vec<Vec<f64>> = out
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').take(7).map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 2);
+    for r in rows {
+        let f = r[0] + 2.0 * r[1] - 3.0 * r[2];
+        assert!((r[3] - f).abs() <= 1e-12 * f.abs().max(1.0), "{r:?}");
+        for (g, want) in r[4..7].iter().zip([1.0, 2.0, -3.0]) {
+            assert!((g - want).abs() <= 1e-12, "{r:?}");
+        }
+    }
+}

@@ -15,7 +15,7 @@ use tetcloud_isosurface::{ExtractOptions, Isosurface, Ties, Topology};
 
 pub use crate::input::GradientArg;
 
-use crate::dataset::{self, Cells};
+use crate::dataset;
 use crate::input::InputArgs;
 use crate::progress::Progress;
 
@@ -110,20 +110,8 @@ pub fn run(args: &ContourArgs) -> anyhow::Result<()> {
         true,
     )?;
     bar.finish();
-    let split;
-    let mesh: &TetMesh = match &prepared.cells {
-        Cells::Delaunay(m) | Cells::Tets { mesh: m, .. } => m,
-        Cells::Lattice(c) => {
-            let boxes = c
-                .lattice_cells()
-                .context("internal error: a lattice without its boxes")?;
-            let tets = (0..boxes.all_corners().len())
-                .flat_map(|b| boxes.five_tets(b))
-                .collect();
-            split = TetMesh::from_tets(prepared.points().to_vec(), tets);
-            &split
-        }
-    };
+    let mesh = prepared.tet_mesh()?;
+    let mesh: &TetMesh = &mesh;
     let values = &prepared.values;
     let value_name = &prepared.value_name;
     let (lo, hi) = values

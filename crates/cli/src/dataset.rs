@@ -320,6 +320,27 @@ impl Prepared {
         }
     }
 
+    /// The cells as tetrahedra: a lattice's boxes split by the odd/even rule (five positive
+    /// tetrahedra each, neighbouring boxes splitting their shared face alike), other cells as
+    /// they are. For the stages that need tetrahedra (isosurfaces, probing).
+    ///
+    /// # Errors
+    ///
+    /// Only on an internal inconsistency (a lattice without its boxes).
+    pub fn tet_mesh(&self) -> anyhow::Result<std::borrow::Cow<'_, TetMesh>> {
+        use std::borrow::Cow;
+        Ok(match &self.cells {
+            Cells::Delaunay(m) | Cells::Tets { mesh: m, .. } => Cow::Borrowed(m),
+            Cells::Lattice(c) => {
+                let boxes = lattice_of(c)?;
+                let tets = (0..boxes.all_corners().len())
+                    .flat_map(|b| boxes.five_tets(b))
+                    .collect();
+                Cow::Owned(TetMesh::from_tets(self.points().to_vec(), tets))
+            }
+        })
+    }
+
     /// The tetrahedra, unless the cells are a lattice's boxes.
     #[must_use]
     pub fn tets(&self) -> Option<&TetMesh> {

@@ -1,6 +1,9 @@
 //! `tetcloud probe`: the interpolated value and gradient at query points, as CSV.
 //!
-//! The input is tetrahedralized as for `render` (3D Delaunay); each query point is located by
+//! The input is read and made into tetrahedra as for `contour` (any format: a point cloud's
+//! Delaunay tetrahedralization, a mesh file's tetrahedra, a lattice's boxes split by the
+//! odd/even rule, so the interpolant there is linear per tetrahedron, not trilinear; on a
+//! non-convex mesh a point in a concavity reads as outside); each query point is located by
 //! `tetcloud-probe` (nearest vertex, then an exact visibility walk) and gets the linear
 //! interpolant of its tetrahedron and that tetrahedron's gradient; `--smooth-gradient` adds the
 //! vertex gradients (least squares) interpolated across it. Points outside the data's convex
@@ -21,7 +24,7 @@ use clap::Args;
 use tetcloud_geom::DVec3;
 use tetcloud_probe::{Location, Probe, Sample};
 
-use crate::input::{check_output_extension, load_points, InputArgs};
+use crate::input::{check_output_extension, InputArgs};
 
 /// Arguments of `tetcloud probe`.
 #[derive(Args, Debug)]
@@ -68,15 +71,11 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
         None if !args.at.is_empty() => args.at.clone(),
         None => bail!("no query points: give --at X,Y,Z (repeatable) or --points Q.csv"),
     };
-    let cloud = load_points(&args.input)?;
-    let tri = tetcloud_delaunay::triangulate(cloud.points.clone())
-        .with_context(|| format!("cannot tetrahedralize {}", args.input.path.display()))?;
-    let values: Vec<f64> = tri
-        .input_index
-        .iter()
-        .map(|&i| cloud.values[i as usize])
-        .collect();
-    let mut probe = Probe::new(&tri.mesh, &values).context("cannot probe the mesh")?;
+    let input = crate::dataset::read(&args.input)?;
+    let prepared = crate::dataset::prepare(input, &args.input.path, &mut |_, _| {})?;
+    let mesh = prepared.tet_mesh()?;
+    let values = &prepared.values;
+    let mut probe = Probe::new(&mesh, values).context("cannot probe the mesh")?;
     if args.smooth_gradient {
         probe = probe
             .with_vertex_gradients(tetcloud_gradient::Estimator::LeastSquares)
@@ -100,7 +99,12 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
             if outside.len() > 10 { ", …" } else { "" }
         );
     }
-    let text = to_csv(&cloud.value_name, &queries, &samples, args.smooth_gradient);
+    let text = to_csv(
+        &prepared.value_name,
+        &queries,
+        &samples,
+        args.smooth_gradient,
+    );
     match &args.output {
         Some(out) => {
             tetcloud_io::atomic_write(out, |w: &mut dyn Write| w.write_all(text.as_bytes()))
