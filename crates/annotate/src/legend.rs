@@ -374,7 +374,9 @@ pub(crate) fn layout(cx: &Ctx<'_>, legend: &Legend) -> Option<Layout> {
     }
     let bar_x1 = (w - margin - label_w - gap - tick).round();
     let bar_x0 = bar_x1 - bar_w;
-    let title = fit_title(&legend.title, title_px, 0.45 * w);
+    // A long title (a file's `content` line) is cut: the legend's panel, which the default
+    // framing keeps free, would otherwise push the data aside.
+    let title = fit_title(&legend.title, title_px, 0.32 * w);
     let title_h = if title.width() > 0.0 {
         title.height().max(line * 0.75) + title_gap
     } else {
