@@ -20,10 +20,12 @@
 //!   (`κ ≥ 0`) exclude each other, and a contour with neither is opaque (`opacity = 1`);
 //!   `ka`, `kd`, `ks` (≥ 0) and `shininess` (> 0) default to [`ContourSpec::DEFAULT_KA`] and
 //!   its siblings (DESIGN.md's example). A value outside the data's range is a warning
-//!   ([`Scene::warnings`]): that surface would not appear.
+//!   ([`Scene::warnings`]): that surface would not appear. Two contours at one value are an
+//!   error (the renderer has no order for them along a ray).
 //! * `[[light]]`: `direction` (finite, non-zero; where the light travels) is required, `color`
 //!   defaults to white. `[[clip]]`: `point` and `normal` (finite, non-zero) are required, `cap`
-//!   defaults to `false`. Directions and normals are stored normalized.
+//!   defaults to `false`. Directions and normals are stored normalized. At most
+//!   [`MAX_CLIPS`] clip planes (the renderer's limit).
 //! * `[camera] samples = N`: N×N sub-pixel samples, an integer from 1 to [`MAX_SAMPLES`];
 //!   default 1.
 //! * `[cloud] map` is `"linear"`, `"log"` or `"symlog"` ([`crate::mapping`]): how values are
@@ -38,6 +40,7 @@ use std::path::Path;
 use anyhow::{bail, Context};
 use serde::Deserialize;
 use tetcloud_geom::DVec3;
+use tetcloud_render::surfaces::MAX_CLIPS;
 use tetcloud_render::{Background, Band, Camera, ColorMode, Projection, TransferFunction};
 
 use crate::defaults::{band_message, default_transfer};
@@ -504,6 +507,7 @@ impl SceneFile {
             .enumerate()
             .map(|(k, c)| resolve_contour(k, c))
             .collect::<anyhow::Result<Vec<_>>>()?;
+        check_distinct_values(&contours)?;
         let lights = self
             .light
             .iter()
@@ -529,6 +533,12 @@ impl SceneFile {
                 })
             })
             .collect::<anyhow::Result<Vec<_>>>()?;
+        if clips.len() > MAX_CLIPS {
+            bail!(
+                "clip: {} planes given; at most {MAX_CLIPS} are supported",
+                clips.len()
+            );
+        }
         Ok((contours, lights, clips))
     }
 
@@ -714,6 +724,28 @@ fn resolve_band(k: usize, b: &BandSection) -> anyhow::Result<Band> {
         density: b.density,
         sigma,
     })
+}
+
+/// Refuses two contours at one value, as the renderer does (their order along a ray would
+/// be undefined), but naming the scene's keys. `0.0` and `-0.0` are one value.
+fn check_distinct_values(contours: &[ContourSpec]) -> anyhow::Result<()> {
+    let mut idx: Vec<usize> = (0..contours.len()).collect();
+    idx.sort_by(|&a, &b| {
+        contours[a]
+            .value
+            .total_cmp(&contours[b].value)
+            .then(a.cmp(&b))
+    });
+    for w in idx.windows(2) {
+        let (a, b) = (w[0].min(w[1]), w[0].max(w[1]));
+        if contours[a].value == contours[b].value {
+            bail!(
+                "contour[{b}].value: {:?} is also contour[{a}].value; give each contour its own value (two surfaces at one value have no order along a ray)",
+                contours[b].value
+            );
+        }
+    }
+    Ok(())
 }
 
 fn resolve_contour(k: usize, c: &ContourSection) -> anyhow::Result<ContourSpec> {
