@@ -216,9 +216,20 @@ pub fn triangulate_with_progress(
     // reserve is virtual memory until used.
     let mut builder = insert::Builder::new(&sorted, extent, n * 7 + 64);
     let mut dup_of: Vec<(u32, u32)> = Vec::new();
+    // The vertex the previous point is, or coincides with. Equal points have equal Hilbert
+    // keys, so each BRIO round puts copies of a point next to each other: comparing with the
+    // previous point finds almost every duplicate without a point-location walk, whose
+    // orientation tests are all exactly zero around a copy (the predicates' slow exact path;
+    // a million copies on a line took over 10 s under the fuzzer).
+    let mut last = 3u32;
     for v in 4..n as u32 {
-        if let Some(w) = builder.insert(v) {
+        if sorted[v as usize] == sorted[v as usize - 1] {
+            dup_of.push((v, last));
+        } else if let Some(w) = builder.insert(v) {
             dup_of.push((v, w));
+            last = w;
+        } else {
+            last = v;
         }
         if v % 16384 == 0 {
             progress(v as usize, n);

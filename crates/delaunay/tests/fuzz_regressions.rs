@@ -90,3 +90,49 @@ fn subnormal_noise_on_an_axis_is_refused() {
         Err(tetcloud_delaunay::DelaunayError::TooTiny { index: 0, .. })
     ));
 }
+
+/// A million copies of `(-1e-4, -1e-4, -1e-4)` and four other points, two of them on the
+/// copies' line `x = y = z` (the `points` fuzz target's timeout, minimized: over 10 s under
+/// the fuzzer). Each copy was located by a walk whose orientation tests were exactly zero
+/// around the copy, the predicates' slow exact path; copies next to each other in the
+/// insertion order are now recognized by comparison. The result is unchanged: five
+/// vertices, every copy a duplicate of the kept one.
+#[test]
+fn a_million_copies_on_a_line_are_duplicates_without_walks() {
+    let copy = DVec3::splat(-1e-4);
+    let mut points = vec![copy; 1 << 20];
+    points.extend([
+        DVec3::splat(-100.0),
+        DVec3::new(-100.0, -2.0, -1.0),
+        DVec3::splat(-1.0),
+        DVec3::new(-1.0, -1.0, -3.0),
+    ]);
+    let tri = triangulate(points.clone()).expect("five distinct points");
+    check_topology(&tri.mesh).expect("topology");
+    check_delaunay(&tri.mesh).expect("Delaunay");
+    assert_eq!(tri.mesh.points.len(), 5);
+    assert_eq!(tri.duplicates.len(), (1 << 20) - 1);
+    let kept: Vec<u32> = tri.input_index.clone();
+    for &(dropped, k) in &tri.duplicates {
+        assert_eq!(points[dropped as usize], points[k as usize]);
+        assert!(kept.contains(&k), "{k} is not a mesh vertex");
+    }
+}
+
+/// Copies of the origin written as `0.0` and `-0.0` in a cube's corners: one vertex (the
+/// comparison of neighbours in the insertion order treats them as equal, as the walk does).
+#[test]
+fn signed_zero_copies_are_one_vertex() {
+    let mut points: Vec<DVec3> = (0..8)
+        .map(|k| DVec3::new(f64::from(k & 1), f64::from((k >> 1) & 1), f64::from(k >> 2)))
+        .collect();
+    for k in 0..100 {
+        let z = if k % 2 == 0 { 0.0 } else { -0.0 };
+        points.push(DVec3::new(z, -z, z));
+    }
+    let tri = triangulate(points).expect("a cube");
+    check_topology(&tri.mesh).expect("topology");
+    check_delaunay(&tri.mesh).expect("Delaunay");
+    assert_eq!(tri.mesh.points.len(), 8);
+    assert_eq!(tri.duplicates.len(), 100);
+}
