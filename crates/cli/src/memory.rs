@@ -59,6 +59,11 @@ fn gib(bytes: u128) -> f64 {
 /// 300k random points (maximum resident set, 16² image); rounded up.
 pub const RENDER_BYTES_PER_POINT: u64 = 1300;
 
+/// Peak bytes per point of `tetcloud render` on a lattice, apart from the image: the boxes'
+/// corner ids, the points, values and (for contours) gradients. Measured: 190 bytes per point
+/// on the 68³ HiPIP lattice (maximum resident set, 16² image); rounded up.
+pub const LATTICE_BYTES_PER_POINT: u64 = 256;
+
 /// Parses a memory size: bytes, or a number with `K`, `M`, `G` or `T` (powers of 1024,
 /// optionally followed by `B` or `iB`), e.g. `512M`, `8G`, `1.5GiB`.
 ///
@@ -101,21 +106,23 @@ fn size_text(bytes: u128) -> String {
     }
 }
 
-/// Refuses `points` scattered points whose estimated peak ([`RENDER_BYTES_PER_POINT`] each,
-/// plus `image` bytes) exceeds `limit`, before any of it is allocated.
+/// Refuses `points` points whose estimated peak (`per_point` bytes each:
+/// [`RENDER_BYTES_PER_POINT`] or [`LATTICE_BYTES_PER_POINT`]; plus `image` bytes) exceeds
+/// `limit`, before any of it is allocated.
 ///
 /// # Errors
 /// A sentence with the estimate, the limit and where the limit came from.
 pub fn check_points_memory(
     points: usize,
+    per_point: u64,
     image: u128,
     limit: Option<(u64, &str)>,
 ) -> anyhow::Result<()> {
-    let need = points as u128 * u128::from(RENDER_BYTES_PER_POINT) + image;
+    let need = points as u128 * u128::from(per_point) + image;
     if let Some((limit, source)) = limit {
         if need > u128::from(limit) {
             bail!(
-                "{points} points need about {} to tetrahedralize, order and render ({RENDER_BYTES_PER_POINT} bytes per point plus {} for the image), more than the {} of {source}; use fewer points or a smaller image, or raise --max-memory",
+                "{points} points need about {} to make into cells, order and render ({per_point} bytes per point plus {} for the image), more than the {} of {source}; use fewer points or a smaller image, or raise --max-memory",
                 size_text(need),
                 size_text(image),
                 size_text(u128::from(limit))
@@ -181,11 +188,18 @@ mod tests {
 
     #[test]
     fn points_over_the_limit_are_refused_with_the_estimate() {
-        assert!(check_points_memory(1000, 0, Some((2_000_000, "x"))).is_ok());
-        assert!(check_points_memory(1000, 0, None).is_ok());
-        let e = check_points_memory(1_000_000, 1 << 30, Some((1 << 30, "--max-memory")))
-            .unwrap_err()
-            .to_string();
+        assert!(
+            check_points_memory(1000, RENDER_BYTES_PER_POINT, 0, Some((2_000_000, "x"))).is_ok()
+        );
+        assert!(check_points_memory(1000, RENDER_BYTES_PER_POINT, 0, None).is_ok());
+        let e = check_points_memory(
+            1_000_000,
+            RENDER_BYTES_PER_POINT,
+            1 << 30,
+            Some((1 << 30, "--max-memory")),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("1000000 points need about 2.2 GiB"), "{e}");
         assert!(e.contains("1.0 GiB of --max-memory"), "{e}");
     }

@@ -257,9 +257,17 @@ fn run_in_pool(
     budget: &Budget,
 ) -> anyhow::Result<()> {
     let read = crate::prepare::read(&args.input, &args.shape)?;
-    if let tetcloud_io::Dataset::Points(cloud) = &read.input.data {
-        memory::check_points_memory(cloud.points.len(), budget.image, budget.limit)?;
-    }
+    // Per point of the input: a mesh file's or grid's tetrahedra cost about what a Delaunay
+    // tetrahedralization does; a lattice's boxes far less.
+    let (points, per_point) = match &read.input.data {
+        tetcloud_io::Dataset::Points(cloud) => (cloud.points.len(), memory::RENDER_BYTES_PER_POINT),
+        tetcloud_io::Dataset::Lattice(l) => {
+            (l.dims.iter().product(), memory::LATTICE_BYTES_PER_POINT)
+        }
+        tetcloud_io::Dataset::Curvilinear(g) => (g.points.len(), memory::RENDER_BYTES_PER_POINT),
+        tetcloud_io::Dataset::Mesh(m) => (m.points.len(), memory::RENDER_BYTES_PER_POINT),
+    };
+    memory::check_points_memory(points, per_point, budget.image, budget.limit)?;
     // Points without z, or all in one plane: the planar path (a map with isolines).
     if let tetcloud_io::Dataset::Points(cloud) = &read.input.data {
         if let Some(frame) = crate::planar_cmd::detect(cloud) {
