@@ -3,9 +3,8 @@
 
 use std::sync::OnceLock;
 
-use tetcloud_cli::scene::{self, DataSummary, Scene, SurfaceKind};
+use tetcloud_cli::scene::{self, DataSummary};
 use tetcloud_geom::{DVec3, TetMesh};
-use tetcloud_render::{ClipPlane, Contour, Light, Surfaces, Transparency};
 
 use crate::frame::{checked_order, render_checked, view_of};
 
@@ -47,51 +46,6 @@ pub fn data() -> &'static Data {
 /// but the frame is drawn at most this many pixels each way).
 pub const MAX_PIXELS: u32 = 8;
 
-/// The scene's contours, lights and clip planes as the renderer takes them (as `tetcloud
-/// render` builds them).
-///
-/// # Errors
-/// The renderer's [`tetcloud_render::SurfaceError`].
-pub fn surfaces(
-    scene: &Scene,
-    value_range: [f64; 2],
-) -> Result<Surfaces, tetcloud_render::SurfaceError> {
-    let contours = scene
-        .contours
-        .iter()
-        .map(|c| Contour {
-            value: c.value,
-            color: c.color,
-            transparency: match c.surface {
-                SurfaceKind::Opacity(a) => Transparency::Opacity(a),
-                SurfaceKind::Glass(k) => Transparency::Glass(k),
-            },
-            ka: c.ka,
-            kd: c.kd,
-            ks: c.ks,
-            shininess: c.shininess,
-        })
-        .collect();
-    let lights = scene
-        .lights
-        .iter()
-        .map(|l| Light {
-            direction: l.direction,
-            color: l.color,
-        })
-        .collect();
-    let clips = scene
-        .clips
-        .iter()
-        .map(|c| ClipPlane {
-            point: c.point,
-            normal: c.normal,
-            cap: c.cap,
-        })
-        .collect();
-    Surfaces::new(contours, lights, clips, value_range)
-}
-
 /// Parses `data` as scene text (lossy UTF-8) and checks: `check` fails exactly when the
 /// data-independent part is invalid, so a scene `check` refuses never resolves and one that
 /// resolves passes `check`; a resolved scene is accepted by the renderer as it is (every key
@@ -127,7 +81,9 @@ pub fn check(data: &[u8]) {
         (Err(e), Ok(_)) => panic!("check failed but resolve passed: {e:#}"),
     };
     assert!((1..=scene::MAX_SAMPLES).contains(&scene.samples));
-    let surfaces = surfaces(&scene, [0.0, 1.75]).expect("the scene's surfaces were checked");
+    // Built by the command line's own code, so the check covers what `tetcloud render` does.
+    let surfaces = tetcloud_cli::surfaces::surfaces(&scene, [0.0, 1.75])
+        .expect("the scene's surfaces were checked");
     let cam = &scene.camera;
     let camera = cam
         .with_size(cam.width().min(MAX_PIXELS), cam.height().min(MAX_PIXELS))
