@@ -1,12 +1,10 @@
 //! Writing VTK XML unstructured grids (`.vtu`) with raw appended binary arrays.
 
-use std::io::Write;
 use std::path::Path;
 
 use tetcloud_geom::TetMesh;
 
-use super::{io_error, validate, WriteError, VTK_TETRA};
-use crate::atomic_write;
+use super::{validate, WriteError};
 
 /// Escapes text for an XML attribute value.
 pub(crate) fn escape_attr(text: &str) -> String {
@@ -58,97 +56,15 @@ pub fn write_vtu(
     value_name: &str,
 ) -> Result<(), WriteError> {
     validate(path, mesh, values)?;
-    let n = mesh.points.len() as u64;
-    let m = mesh.tets.len() as u64;
-    let name = escape_attr(value_name);
-    // Each appended block is a UInt64 byte count followed by the data.
-    let sizes = [8 * n, 24 * n, 32 * m, 8 * m, m];
-    let mut offsets = [0u64; 5];
-    for k in 1..5 {
-        offsets[k] = offsets[k - 1] + 8 + sizes[k - 1];
-    }
-    atomic_write(path, |w: &mut dyn Write| {
-        writeln!(w, "<?xml version=\"1.0\"?>")?;
-        writeln!(
-            w,
-            "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" \
-             header_type=\"UInt64\">"
-        )?;
-        writeln!(w, "  <UnstructuredGrid>")?;
-        writeln!(
-            w,
-            "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{m}\">"
-        )?;
-        writeln!(w, "      <PointData Scalars=\"{name}\">")?;
-        writeln!(
-            w,
-            "        <DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"1\" \
-             format=\"appended\" offset=\"{}\"/>",
-            offsets[0]
-        )?;
-        writeln!(w, "      </PointData>")?;
-        writeln!(w, "      <Points>")?;
-        writeln!(
-            w,
-            "        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" \
-             format=\"appended\" offset=\"{}\"/>",
-            offsets[1]
-        )?;
-        writeln!(w, "      </Points>")?;
-        writeln!(w, "      <Cells>")?;
-        for (k, (ty, array)) in [
-            ("Int64", "connectivity"),
-            ("Int64", "offsets"),
-            ("UInt8", "types"),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            writeln!(
-                w,
-                "        <DataArray type=\"{ty}\" Name=\"{array}\" format=\"appended\" \
-                 offset=\"{}\"/>",
-                offsets[k + 2]
-            )?;
-        }
-        writeln!(w, "      </Cells>")?;
-        writeln!(w, "    </Piece>")?;
-        writeln!(w, "  </UnstructuredGrid>")?;
-        writeln!(w, "  <AppendedData encoding=\"raw\">")?;
-        w.write_all(b"   _")?;
-
-        w.write_all(&sizes[0].to_le_bytes())?;
-        for v in values {
-            w.write_all(&v.to_le_bytes())?;
-        }
-        w.write_all(&sizes[1].to_le_bytes())?;
-        for p in &mesh.points {
-            for c in [p.x, p.y, p.z] {
-                w.write_all(&c.to_le_bytes())?;
-            }
-        }
-        w.write_all(&sizes[2].to_le_bytes())?;
-        for tet in &mesh.tets {
-            for &v in tet {
-                w.write_all(&i64::from(v).to_le_bytes())?;
-            }
-        }
-        w.write_all(&sizes[3].to_le_bytes())?;
-        for k in 1..=m {
-            w.write_all(&(4 * k).to_le_bytes())?;
-        }
-        w.write_all(&sizes[4].to_le_bytes())?;
-        let types = vec![VTK_TETRA; 4096];
-        let mut left = m as usize;
-        while left > 0 {
-            let chunk = left.min(types.len());
-            w.write_all(&types[..chunk])?;
-            left -= chunk;
-        }
-        writeln!(w)?;
-        writeln!(w, "  </AppendedData>")?;
-        writeln!(w, "</VTKFile>")?;
-        Ok(())
-    })
-    .map_err(io_error(path))
+    // The general writer, with one scalar array: the same bytes.
+    super::write_vtu_cells(
+        path,
+        &mesh.points,
+        super::VtuCells::Tetrahedra(&mesh.tets),
+        &[super::PointArray {
+            name: value_name,
+            components: 1,
+            data: values,
+        }],
+    )
 }
