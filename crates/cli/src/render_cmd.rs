@@ -341,17 +341,7 @@ fn run_in_pool(
             .resolve_camera(&data, &framing)
             .with_context(context)?;
     }
-    let (mapped_lo, mapped_hi) = mapped
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
-    let range = if mapped_lo <= mapped_hi {
-        [mapped_lo, mapped_hi]
-    } else {
-        [0.0, 1.0]
-    };
-    let surfaces = crate::surfaces::surfaces_mapped(&scene, range, &|v| map.forward(v))
+    let surfaces = crate::surfaces::surfaces_mapped(&scene, &map, &mapped)
         .context("invalid contours, lights or clip planes")?;
 
     // Vertex gradients give the contours their normals; only contours need them.

@@ -3,6 +3,7 @@
 
 use tetcloud_render::{ClipPlane, Contour, Light, Surfaces, Transparency};
 
+use crate::mapping::ValueMap;
 use crate::scene::{self, SurfaceKind};
 
 /// The renderer's surfaces for a resolved scene; `range` is the data's value range (the
@@ -11,15 +12,30 @@ use crate::scene::{self, SurfaceKind};
 /// # Errors
 /// When the renderer refuses them (two contours at one value, too many clip planes).
 pub fn surfaces(scene: &scene::Scene, range: [f64; 2]) -> anyhow::Result<Surfaces> {
-    surfaces_mapped(scene, range, &|v| v)
+    build(scene, range, &|v| v)
 }
 
-/// [`surfaces`] for a renderer that draws mapped values (`--scale-values log`, …): each
-/// contour's value goes through `forward`; `range` is the mapped values' range.
+/// [`surfaces`] for a renderer that draws values mapped by `map` (`--scale-values log`, …):
+/// each contour's value is mapped too, and the caps' colour map spans the `mapped` values.
 ///
 /// # Errors
 /// As [`surfaces`].
 pub fn surfaces_mapped(
+    scene: &scene::Scene,
+    map: &ValueMap,
+    mapped: &[f64],
+) -> anyhow::Result<Surfaces> {
+    let range = mapped
+        .iter()
+        .fold([f64::INFINITY, f64::NEG_INFINITY], |[a, b], &v| {
+            [a.min(v), b.max(v)]
+        });
+    build(scene, range, &|v| map.forward(v))
+}
+
+/// The surfaces with contour values through `forward`; a degenerate `range` (empty, or one
+/// value) gets a unit-wide cap colour map.
+fn build(
     scene: &scene::Scene,
     range: [f64; 2],
     forward: &dyn Fn(f64) -> f64,

@@ -179,19 +179,8 @@ impl Job {
                 },
             )
             .with_context(|| self.file.context.clone())?;
-        let (vmin, vmax) = mapped
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                (a.min(v), b.max(v))
-            });
-        let range = if vmin <= vmax {
-            [vmin, vmax]
-        } else {
-            [0.0, 1.0]
-        };
-        let surfaces =
-            tetcloud_cli::surfaces::surfaces_mapped(&resolved, range, &|v| map.forward(v))
-                .with_context(|| self.file.context.clone())?;
+        let surfaces = tetcloud_cli::surfaces::surfaces_mapped(&resolved, &map, &mapped)
+            .with_context(|| self.file.context.clone())?;
         let gradients = if resolved.contours.is_empty() {
             None
         } else {
