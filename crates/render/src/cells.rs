@@ -182,6 +182,9 @@ pub struct FacePlane {
     pub canonical_outward: bool,
 }
 
+/// The most vertices of a face [`face_plane`] takes (more are ignored).
+pub const MAX_FACE_VERTICES: usize = 16;
+
 /// The outward plane of the face with global vertex ids `ids` (outward order), computed in
 /// the canonical order so that a shared face gives bitwise-opposite planes in its two cells.
 #[must_use]
@@ -203,8 +206,13 @@ pub fn face_plane(points: &[DVec3], ids: &[u32]) -> FacePlane {
     let (n, off) = if k == 3 {
         plane_through(at(0), at(1), at(2))
     } else {
-        let poly: Vec<DVec3> = (0..k).map(at).collect();
-        let n = polygon_normal(&poly);
+        // On the stack: this runs for every face of every cell in every tile it touches.
+        let mut poly = [DVec3::ZERO; MAX_FACE_VERTICES];
+        let k = k.min(MAX_FACE_VERTICES);
+        for (s, p) in poly[..k].iter_mut().enumerate() {
+            *p = at(s);
+        }
+        let n = polygon_normal(&poly[..k]);
         (n, n.dot(poly[0]))
     };
     if forward {

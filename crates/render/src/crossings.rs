@@ -25,7 +25,7 @@ use crate::composite::PixelsMut;
 use crate::integrate::{expm1_nonpositive_lanes, BandKernel};
 use crate::raster::{CellSetup, Fragments, PixelRect, SmallTet, TileScan, View};
 use crate::runs::{
-    add_to_runs, for_tet_groups, hand_back, hand_back_lanes, lanes, same_band, BandCut,
+    add_to_runs, for_lane_groups, hand_back, hand_back_lanes, lanes, same_band, BandCut,
     DepthKernel, RunCounts, LANES,
 };
 use crate::surfaces::Contour;
@@ -109,12 +109,12 @@ fn powi_lanes(mut x: V, mut n: u32) -> V {
     acc
 }
 
-/// [`crate::runs::scan_tet_runs`] for a tetrahedron holding one contour: pixels that do not
+/// [`crate::runs::scan_runs`] for a tetrahedron holding one contour: pixels that do not
 /// cross it add their depth to the runs as there; pixels that cross it are composited with
 /// their layer here (module docs); the rest are appended to `rest`.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
-pub(crate) fn scan_tet_crossings<const PERSPECTIVE: bool>(
+pub(crate) fn scan_crossings<const PERSPECTIVE: bool>(
     setup: &CellSetup,
     tet: &SmallTet<'_>,
     rect: PixelRect,
@@ -163,7 +163,7 @@ pub(crate) fn scan_tet_crossings<const PERSPECTIVE: bool>(
         .collect();
     let (ka, kd, ks) = (V::splat(c.ka), V::splat(c.kd), V::splat(c.ks));
     let surface_color = c.color.map(V::splat);
-    for_tet_groups::<PERSPECTIVE>(setup, tet, rect, scan, |g| {
+    for_lane_groups::<PERSPECTIVE, _>(setup, tet, rect, scan, |g| {
         let cut = BandCut::new(g, v_lo, v_hi, below);
         let same = same_band(&run_band[g.base..g.base + LANES], band);
         let close = (g.f_in - level).abs().simd_le(near) | (g.f_out - level).abs().simd_le(near);

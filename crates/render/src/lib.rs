@@ -111,6 +111,7 @@ pub mod integrate;
 mod layers;
 pub mod output;
 pub mod raster;
+mod rays;
 pub mod runs;
 #[cfg(test)]
 mod runs_tests;

@@ -405,13 +405,30 @@ impl CellSetup {
             }
             if ok {
                 s.n_proj = verts.len();
-                for a in 0..s.n_proj {
-                    for b in a + 1..s.n_proj {
-                        let (pa, pb) = (s.proj[a], s.proj[b]);
-                        if pa[1] != pb[1] {
-                            let slope = (pb[0] - pa[0]) / (pb[1] - pa[1]);
-                            s.pairs[s.n_pairs] = [pa[1], pb[1], pa[0], slope];
-                            s.n_pairs += 1;
+                let mut pair = |a: usize, b: usize| {
+                    let (pa, pb) = (s.proj[a], s.proj[b]);
+                    if pa[1] != pb[1] {
+                        let slope = (pb[0] - pa[0]) / (pb[1] - pa[1]);
+                        s.pairs[s.n_pairs] = [pa[1], pb[1], pa[0], slope];
+                        s.n_pairs += 1;
+                    }
+                };
+                if s.n_proj <= 4 {
+                    for a in 0..s.n_proj {
+                        for b in a + 1..s.n_proj {
+                            pair(a, b);
+                        }
+                    }
+                } else {
+                    // The projected outline is made of the cell's edges, so they give the
+                    // row spans the vertex pairs would (a box: 12 edges, not 28 pairs). Each
+                    // edge runs a → b with a < b in exactly one of its two faces.
+                    for face in faces {
+                        for (k, &a) in face.iter().enumerate() {
+                            let b = face[(k + 1) % face.len()];
+                            if a < b && b < s.n_proj {
+                                pair(a, b);
+                            }
                         }
                     }
                 }
@@ -579,6 +596,27 @@ impl CellSetup {
                     fe,
                     g,
                 })
+            }
+            _ => None,
+        }
+    }
+    /// The planes and field of a lattice box seen from outside: at most three entry and
+    /// three exit planes, no edge-on face, a trilinear field (the case of the lane kernels'
+    /// [`crate::rays::SmallBox`]).
+    #[inline]
+    pub fn small_box(&self, view: &View) -> Option<crate::rays::SmallBox<'_>> {
+        match self.field {
+            FieldSetup::General(CellField::Trilinear { lo, hi, values })
+                if self.n_edge == 0 && self.n_front <= 3 && self.n_back <= 3 =>
+            {
+                Some(crate::rays::SmallBox::new(
+                    &self.front[..self.n_front],
+                    &self.back[..self.n_back],
+                    lo,
+                    hi,
+                    values,
+                    view,
+                ))
             }
             _ => None,
         }

@@ -1,6 +1,6 @@
-//! The fused kernel of the common case: a tetrahedron seen from outside whose value range
-//! meets one grey band only (and stays below its upper end), composited front to back with
-//! constant colours.
+//! The fused kernel of the common case: a tetrahedron or a lattice box ([`crate::rays`])
+//! seen from outside whose value range meets one grey band only (and stays below its upper
+//! end), composited front to back with constant colours.
 //!
 //! Such a cell only adds optical depth to the pixels' pending runs ([`crate::composite`]), so
 //! scan conversion, integration and compositing fuse into one pass over each row, in groups of
@@ -25,11 +25,12 @@ use crate::transfer::ColorMode;
 use wide::f64x4 as V;
 
 use crate::raster::{ceil_i64, floor_i64, CellSetup, Fragments, PixelRect, SmallTet, TileScan};
+use crate::rays::{LaneCell, RowSpans};
 
 /// Pixels per group.
 pub(crate) const LANES: usize = 4;
 
-/// What [`scan_tet_runs`] did.
+/// What [`scan_runs`] did.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct RunCounts {
     /// Live covered pixels whose runs took the cell's depth.
@@ -38,11 +39,11 @@ pub(crate) struct RunCounts {
     pub terminated: usize,
 }
 
-/// One group of [`LANES`] pixels of a tetrahedron: the tile-local index of its first pixel,
+/// One group of [`LANES`] pixels of a cell: the tile-local index of its first pixel,
 /// which lanes the cell covers (a mask, and as bits), and per lane the world length inside
 /// the cell and `f` at its entry and exit.
 #[derive(Clone, Copy)]
-pub(crate) struct TetGroup {
+pub(crate) struct LaneGroup {
     pub base: usize,
     pub covered: V,
     pub covered_bits: u32,
@@ -54,16 +55,16 @@ pub(crate) struct TetGroup {
     pub jf: f64,
 }
 
-/// Calls `visit` for every group of `rect`'s rows that the tetrahedron `tet` (of `setup`)
-/// covers at least partly. Every lane's arithmetic is that of [`crate::raster`]'s per-pixel
+/// Calls `visit` for every group of `rect`'s rows that `cell` (a tetrahedron or a box, of
+/// `setup`) covers at least partly. Every lane's arithmetic is that of [`crate::raster`]'s per-pixel
 /// path, in the same order.
 #[inline(always)]
-pub(crate) fn for_tet_groups<const PERSPECTIVE: bool>(
+pub(crate) fn for_lane_groups<const PERSPECTIVE: bool, C: LaneCell>(
     setup: &CellSetup,
-    tet: &SmallTet<'_>,
+    cell: &C,
     rect: PixelRect,
     scan: &TileScan,
-    mut visit: impl FnMut(&TetGroup),
+    mut visit: impl FnMut(&LaneGroup),
 ) {
     let tile = scan.rect;
     let tw = scan.tw;
@@ -73,7 +74,7 @@ pub(crate) fn for_tet_groups<const PERSPECTIVE: bool>(
         (0.0, f64::INFINITY)
     };
     let lane = V::new([0.0, 1.0, 2.0, 3.0]);
-    let hull = TetHull::new(setup);
+    let hull = C::Hull::new(setup);
     for j in rect.y0..rect.y1 {
         let span = match &hull {
             Some(h) => h.row_span(rect, j),
@@ -86,19 +87,17 @@ pub(crate) fn for_tet_groups<const PERSPECTIVE: bool>(
         // Planes padded with the identities of min / max, as in raster::row_small.
         let mut fr = [V::splat(front_pad); 3];
         let mut fd = [V::ZERO; 3];
-        for (q, a) in tet.front.iter().enumerate() {
+        for (q, a) in cell.front().iter().enumerate() {
             fr[q] = V::splat(a.row(jf));
             fd[q] = V::splat(a.di);
         }
         let mut br = [V::splat(back_pad); 3];
         let mut bd = [V::ZERO; 3];
-        for (q, a) in tet.back.iter().enumerate() {
+        for (q, a) in cell.back().iter().enumerate() {
             br[q] = V::splat(a.row(jf));
             bd[q] = V::splat(a.di);
         }
-        let (g_row, g_di) = (V::splat(tet.g.row(jf)), V::splat(tet.g.di));
-        let (fe_row, fe_di) = (V::splat(tet.fe.row(jf)), V::splat(tet.fe.di));
-        let (fe_c, g_c) = (V::splat(tet.fe.c), V::splat(tet.g.c));
+        let field_row = cell.row::<PERSPECTIVE>(jf);
         let (x0f, x1f) = (V::splat(f64::from(x0)), V::splat(f64::from(x1)));
         let row_start = (j - tile.y0) as usize * tw;
         // Groups aligned to the tile's columns.
@@ -108,7 +107,7 @@ pub(crate) fn for_tet_groups<const PERSPECTIVE: bool>(
             let x = V::splat(f64::from(gx)) + lane;
             gx += LANES as u32;
             let inside = x.simd_ge(x0f) & x.simd_lt(x1f);
-            let (covered, len, f_in, f_out) = if PERSPECTIVE {
+            let (covered, len, t_in, t_out) = if PERSPECTIVE {
                 let k = V::new(lanes(&scan.k, base));
                 let w_in = V::splat(f64::INFINITY)
                     .fast_min(fr[0] + fd[0] * x)
@@ -120,13 +119,7 @@ pub(crate) fn for_tet_groups<const PERSPECTIVE: bool>(
                     .fast_max(br[2] + bd[2] * x);
                 let covered = inside & w_in.simd_gt(w_out) & w_out.simd_gt(V::ZERO);
                 let (t_in, t_out) = (V::ONE / w_in, V::ONE / w_out);
-                let gg = g_row + g_di * x;
-                (
-                    covered,
-                    k * (t_out - t_in),
-                    fe_c + t_in * gg,
-                    fe_c + t_out * gg,
-                )
+                (covered, k * (t_out - t_in), t_in, t_out)
             } else {
                 let t_in = V::ZERO
                     .fast_max(fr[0] + fd[0] * x)
@@ -137,12 +130,12 @@ pub(crate) fn for_tet_groups<const PERSPECTIVE: bool>(
                     .fast_min(br[1] + bd[1] * x)
                     .fast_min(br[2] + bd[2] * x);
                 let covered = inside & t_in.simd_lt(t_out) & t_out.simd_lt(V::splat(f64::INFINITY));
-                let f0 = fe_row + fe_di * x;
-                (covered, t_out - t_in, f0 + t_in * g_c, f0 + t_out * g_c)
+                (covered, t_out - t_in, t_in, t_out)
             };
             let covered_bits = covered.to_bitmask();
             if covered_bits != 0 {
-                visit(&TetGroup {
+                let (f_in, f_out) = cell.ends::<PERSPECTIVE>(&field_row, x, t_in, t_out);
+                visit(&LaneGroup {
                     base,
                     covered,
                     covered_bits,
@@ -175,7 +168,7 @@ pub(crate) struct BandCut {
 
 impl BandCut {
     #[inline(always)]
-    pub fn new(g: &TetGroup, lo: V, hi: V, below_end: V) -> Self {
+    pub fn new(g: &LaneGroup, lo: V, hi: V, below_end: V) -> Self {
         let (f_lo, f_hi) = (g.f_in.fast_min(g.f_out), g.f_in.fast_max(g.f_out));
         let inside = f_lo.simd_ge(lo) & f_hi.simd_lt(hi);
         let gap = f_lo.simd_ge(below_end);
@@ -198,13 +191,13 @@ impl BandCut {
 
 /// Appends the covered lanes of `g` to `rest` for the general path.
 #[inline(always)]
-pub(crate) fn hand_back(g: &TetGroup, rest: &mut Fragments, n_rest: &mut usize) {
+pub(crate) fn hand_back(g: &LaneGroup, rest: &mut Fragments, n_rest: &mut usize) {
     hand_back_lanes(g, g.covered_bits, rest, n_rest);
 }
 
 /// Appends the lanes of `g` set in `bits` to `rest` for the general path.
 #[inline(always)]
-pub(crate) fn hand_back_lanes(g: &TetGroup, bits: u32, rest: &mut Fragments, n_rest: &mut usize) {
+pub(crate) fn hand_back_lanes(g: &LaneGroup, bits: u32, rest: &mut Fragments, n_rest: &mut usize) {
     let (len, f_in, f_out) = (g.len.to_array(), g.f_in.to_array(), g.f_out.to_array());
     for l in 0..LANES {
         if bits & (1 << l) != 0 {
@@ -238,7 +231,7 @@ impl LaneExclusion<'_> {
 
     /// The excluded covered lanes of `g`, as a mask and as bits.
     #[inline(always)]
-    fn lanes(&self, g: &TetGroup) -> (V, u32) {
+    fn lanes(&self, g: &LaneGroup) -> (V, u32) {
         let mut ex = V::ZERO.simd_ne(V::ZERO);
         if self.levels.is_empty() {
             return (ex, 0);
@@ -255,7 +248,7 @@ impl LaneExclusion<'_> {
     }
 }
 
-/// Adds the optical depth of tetrahedron `tet` (in band `band`, whose kernel is `kern`) to
+/// Adds the optical depth of the tetrahedron or box `tet` (in band `band`, whose kernel is `kern`) to
 /// the pending runs of the live pixels of `rect` it covers; pixels that need the general path
 /// are appended to `rest` (whose `count` the caller resets), liveness not yet tested.
 ///
@@ -263,9 +256,9 @@ impl LaneExclusion<'_> {
 /// `band` ends (see `BandCut`).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
+pub(crate) fn scan_runs<const PERSPECTIVE: bool, C: LaneCell>(
     setup: &CellSetup,
-    tet: &SmallTet<'_>,
+    tet: &C,
     rect: PixelRect,
     scan: &TileScan,
     kern: &BandKernel,
@@ -286,7 +279,7 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
     let depth_of = DepthKernel::new(kern);
     let (v_band_lo, v_band_hi) = (V::splat(band_lo), V::splat(band_hi));
     let below_end = V::splat(below_end);
-    for_tet_groups::<PERSPECTIVE>(setup, tet, rect, scan, |g| {
+    for_lane_groups::<PERSPECTIVE, _>(setup, tet, rect, scan, |g| {
         let c = BandCut::new(g, v_band_lo, v_band_hi, below_end);
         let same_band = same_band(&run_band[g.base..g.base + LANES], band);
         let (ex_mask, ex) = exclude.lanes(g);
@@ -321,12 +314,12 @@ pub(crate) fn scan_tet_runs<const PERSPECTIVE: bool>(
     counts
 }
 
-/// [`scan_tet_runs`] for a cell holding contours, compiled on its own: inlined into the tile
+/// [`scan_runs`] for a cell holding contours, compiled on its own: inlined into the tile
 /// loop beside the cloud's own instances it was not optimized as well (the per-group closure
 /// stayed a call), which cost a third more instructions per group.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
-pub(crate) fn scan_tet_runs_excluding<const PERSPECTIVE: bool>(
+pub(crate) fn scan_runs_excluding<const PERSPECTIVE: bool>(
     setup: &CellSetup,
     tet: &SmallTet<'_>,
     rect: PixelRect,
@@ -338,16 +331,16 @@ pub(crate) fn scan_tet_runs_excluding<const PERSPECTIVE: bool>(
     exclude: LaneExclusion<'_>,
     rest: &mut Fragments,
 ) -> RunCounts {
-    scan_tet_runs::<PERSPECTIVE>(
+    scan_runs::<PERSPECTIVE, _>(
         setup, tet, rect, scan, kern, band, below_end, runs, exclude, rest,
     )
 }
 
-/// [`scan_tet_direct`] for a cell holding contours, compiled on its own (see
-/// [`scan_tet_runs_excluding`]).
+/// [`scan_direct`] for a cell holding contours, compiled on its own (see
+/// [`scan_runs_excluding`]).
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
-pub(crate) fn scan_tet_direct_excluding<const PERSPECTIVE: bool>(
+pub(crate) fn scan_direct_excluding<const PERSPECTIVE: bool>(
     setup: &CellSetup,
     tet: &SmallTet<'_>,
     rect: PixelRect,
@@ -360,21 +353,21 @@ pub(crate) fn scan_tet_direct_excluding<const PERSPECTIVE: bool>(
     exclude: LaneExclusion<'_>,
     rest: &mut Fragments,
 ) -> u64 {
-    scan_tet_direct::<PERSPECTIVE>(
+    scan_direct::<PERSPECTIVE, _>(
         setup, tet, rect, scan, kern, below_end, mode, buf, thr, exclude, rest,
     )
 }
 
-/// Composites tetrahedron `tet` (whose values meet the grey band of `kern` only, and stay
+/// Composites the tetrahedron or box `tet` (whose values meet the grey band of `kern` only, and stay
 /// below its upper end) front to back into the live pixels of `rect` it covers, each pixel's
 /// piece integrated on its own: the mixture option's path (no depth runs), bitwise the
 /// general path's — the kernel's formulas for pieces inside the band, `integrate_band`'s for
 /// pieces cut at its lower end. Pixels that need the general path are appended to `rest`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(crate) fn scan_tet_direct<const PERSPECTIVE: bool>(
+pub(crate) fn scan_direct<const PERSPECTIVE: bool, C: LaneCell>(
     setup: &CellSetup,
-    tet: &SmallTet<'_>,
+    tet: &C,
     rect: PixelRect,
     scan: &TileScan,
     kern: &BandKernel,
@@ -410,7 +403,7 @@ pub(crate) fn scan_tet_direct<const PERSPECTIVE: bool>(
             _ => c.map(V::splat),
         }
     };
-    for_tet_groups::<PERSPECTIVE>(setup, tet, rect, scan, |g| {
+    for_lane_groups::<PERSPECTIVE, _>(setup, tet, rect, scan, |g| {
         let c = BandCut::new(g, v_band_lo, v_band_hi, below_end);
         let (_, ex) = exclude.lanes(g);
         if g.covered_bits & !ex & !c.handled.to_bitmask() != 0 {
@@ -554,43 +547,51 @@ impl DepthKernel {
     }
 }
 
-/// [`CellSetup::row_span`] for a tetrahedron's four projected vertices and six vertex pairs,
-/// lane-parallel: the same candidates, the same minimum and maximum, the same columns.
-pub(crate) struct TetHull {
-    vx: V,
-    vy: V,
-    /// Pairs in two groups of lanes, padded with NaN rows, which never cross a row.
-    ya: [V; 2],
-    yb: [V; 2],
-    xa: [V; 2],
-    slope: [V; 2],
+/// [`CellSetup::row_span`] lane-parallel for a cell's projected vertices (`VG` groups of
+/// lanes) and vertex pairs (`PG` groups): the same candidates, the same minimum and maximum,
+/// the same columns.
+pub(crate) struct LaneHull<const VG: usize, const PG: usize> {
+    /// Vertices, padded with NaN, which is never on a row.
+    vx: [V; VG],
+    vy: [V; VG],
+    /// Pairs, padded with NaN rows, which never cross a row.
+    ya: [V; PG],
+    yb: [V; PG],
+    xa: [V; PG],
+    slope: [V; PG],
 }
 
-impl TetHull {
-    /// `None` unless the cell has four projected vertices (some vertex behind the eye leaves
-    /// none).
+/// A tetrahedron's four vertices and six pairs.
+pub(crate) type TetHull = LaneHull<1, 2>;
+
+/// A box's eight vertices and twelve edges.
+pub(crate) type BoxHull = LaneHull<2, 3>;
+
+impl<const VG: usize, const PG: usize> LaneHull<VG, PG> {
+    /// `None` unless the cell has projected vertices (some vertex behind the eye leaves
+    /// none) and they and its pairs fit.
     pub fn new(setup: &CellSetup) -> Option<Self> {
         let (proj, pairs) = setup.hull();
-        if proj.len() != 4 || pairs.len() > 2 * LANES {
+        if proj.is_empty() || proj.len() > VG * LANES || pairs.len() > PG * LANES {
             return None;
         }
-        let mut p = [[f64::NAN; 4]; 2 * LANES];
-        p[..pairs.len()].copy_from_slice(pairs);
-        let col = |c: usize, g: usize| {
-            V::new([
-                p[4 * g][c],
-                p[4 * g + 1][c],
-                p[4 * g + 2][c],
-                p[4 * g + 3][c],
-            ])
+        let vertex = |g: usize, c: usize| {
+            V::new(std::array::from_fn(|l| {
+                proj.get(LANES * g + l).map_or(f64::NAN, |p| p[c])
+            }))
+        };
+        let pair = |g: usize, c: usize| {
+            V::new(std::array::from_fn(|l| {
+                pairs.get(LANES * g + l).map_or(f64::NAN, |p| p[c])
+            }))
         };
         Some(Self {
-            vx: V::new([proj[0][0], proj[1][0], proj[2][0], proj[3][0]]),
-            vy: V::new([proj[0][1], proj[1][1], proj[2][1], proj[3][1]]),
-            ya: [col(0, 0), col(0, 1)],
-            yb: [col(1, 0), col(1, 1)],
-            xa: [col(2, 0), col(2, 1)],
-            slope: [col(3, 0), col(3, 1)],
+            vx: std::array::from_fn(|g| vertex(g, 0)),
+            vy: std::array::from_fn(|g| vertex(g, 1)),
+            ya: std::array::from_fn(|g| pair(g, 0)),
+            yb: std::array::from_fn(|g| pair(g, 1)),
+            xa: std::array::from_fn(|g| pair(g, 2)),
+            slope: std::array::from_fn(|g| pair(g, 3)),
         })
     }
 
@@ -598,10 +599,13 @@ impl TetHull {
     pub fn row_span(&self, rect: PixelRect, j: u32) -> Option<(u32, u32)> {
         let y = V::splat(f64::from(j) + 0.5);
         let (inf, neg_inf) = (V::splat(f64::INFINITY), V::splat(f64::NEG_INFINITY));
-        let on = self.vy.simd_eq(y);
-        let mut lo = on.select(self.vx, inf);
-        let mut hi = on.select(self.vx, neg_inf);
-        for g in 0..2 {
+        let (mut lo, mut hi) = (inf, neg_inf);
+        for g in 0..VG {
+            let on = self.vy[g].simd_eq(y);
+            lo = lo.fast_min(on.select(self.vx[g], inf));
+            hi = hi.fast_max(on.select(self.vx[g], neg_inf));
+        }
+        for g in 0..PG {
             let crosses = ((self.ya[g] - y) * (self.yb[g] - y)).simd_lt(V::ZERO);
             let x = self.xa[g] + (y - self.ya[g]) * self.slope[g];
             lo = lo.fast_min(crosses.select(x, inf));

@@ -3,8 +3,10 @@
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use tetcloud_geom::DVec3;
-use tetcloud_order::{PowerSort, SortDirection, View};
+use tetcloud_geom::{CellMesh, DVec3};
+use tetcloud_order::{lattice_order, PowerSort, SortDirection, View};
+
+use crate::cells::ConvexCells;
 
 use crate::tile::FUSED_OFF;
 use crate::{render, Band, Camera, ColorMode, Image, Projection, RenderOptions, TransferFunction};
@@ -74,10 +76,28 @@ fn fused_equals_general(
         })
         .collect();
     let mesh = tetcloud_delaunay::triangulate(points).unwrap().mesh;
-    // Values on a 0.05 grid put vertices exactly on the breaks, where rounding along a
-    // ray can dip below a band's lower end inside a cell that does not.
-    let values: Vec<f64> = mesh
-        .points
+    let values = field(&mesh.points, on_breaks);
+    let case = Case {
+        layout,
+        mixture,
+        ortho,
+        inside,
+        termination,
+    };
+    compare(&mesh, &values, &case, &mut rng, |view| {
+        PowerSort::new(&mesh)
+            .unwrap()
+            .order(view, SortDirection::FrontToBack)
+            .unwrap()
+            .cells
+    })
+}
+
+/// The field of the property tests. Values on a 0.05 grid (`on_breaks`) put vertices exactly
+/// on the breaks, where rounding along a ray can dip below a band's lower end inside a cell
+/// that does not.
+fn field(points: &[DVec3], on_breaks: bool) -> Vec<f64> {
+    points
         .iter()
         .map(|p| 1.2 * (-p.length_squared()).exp())
         .map(|v| {
@@ -87,7 +107,77 @@ fn fused_equals_general(
                 v
             }
         })
-        .collect();
+        .collect()
+}
+
+/// The same as [`fused_equals_general`] on a rectilinear lattice of boxes (trilinear field)
+/// with random, uneven spacing along each axis, some axes running backwards, in the lattice's
+/// own order.
+#[allow(clippy::too_many_arguments)]
+fn fused_equals_general_lattice(
+    seed: u64,
+    layout: u8,
+    mixture: bool,
+    ortho: bool,
+    inside: bool,
+    termination: f64,
+    on_breaks: bool,
+) -> Result<(), String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let axes: [Vec<f64>; 3] = std::array::from_fn(|_| {
+        let n = rng.gen_range(3..9);
+        let mut c: Vec<f64> = (0..n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        c.sort_by(f64::total_cmp);
+        c.dedup();
+        if rng.gen_bool(0.3) {
+            c.reverse();
+        }
+        c
+    });
+    let mesh = CellMesh::lattice(axes).map_err(|e| e.to_string())?;
+    let values = field(mesh.points(), on_breaks);
+    let case = Case {
+        layout,
+        mixture,
+        ortho,
+        inside,
+        termination,
+    };
+    compare(&mesh, &values, &case, &mut rng, |view| {
+        lattice_order(
+            mesh.lattice_cells().unwrap(),
+            view,
+            SortDirection::FrontToBack,
+        )
+        .unwrap()
+    })
+}
+
+/// What a property case draws besides the mesh.
+struct Case {
+    layout: u8,
+    mixture: bool,
+    ortho: bool,
+    inside: bool,
+    termination: f64,
+}
+
+/// Renders `mesh` for a random view of `case` with the fused kernels and without, and
+/// compares the bits.
+fn compare<M: ConvexCells>(
+    mesh: &M,
+    values: &[f64],
+    case: &Case,
+    rng: &mut ChaCha8Rng,
+    order_for: impl Fn(&View) -> Vec<u32>,
+) -> Result<(), String> {
+    let Case {
+        layout,
+        mixture,
+        ortho,
+        inside,
+        termination,
+    } = *case;
     let dir = DVec3::new(
         rng.gen_range(-1.0..1.0),
         rng.gen_range(-1.0..1.0),
@@ -118,11 +208,7 @@ fn fused_equals_general(
         View::perspective(eye)
     }
     .unwrap();
-    let order = PowerSort::new(&mesh)
-        .unwrap()
-        .order(&view, SortDirection::FrontToBack)
-        .unwrap()
-        .cells;
+    let order = order_for(&view);
     let mode = if mixture {
         ColorMode::Mixture
     } else {
@@ -138,9 +224,9 @@ fn fused_equals_general(
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
     FUSED_OFF.store(false, std::sync::atomic::Ordering::Relaxed);
-    let fused = render(&mesh, &values, &order, &cam, &tf, &options).unwrap();
+    let fused = render(mesh, values, &order, &cam, &tf, &options).unwrap();
     FUSED_OFF.store(true, std::sync::atomic::Ordering::Relaxed);
-    let general = render(&mesh, &values, &order, &cam, &tf, &options);
+    let general = render(mesh, values, &order, &cam, &tf, &options);
     FUSED_OFF.store(false, std::sync::atomic::Ordering::Relaxed);
     let general = general.unwrap();
     if fused.stats.fragments == 0 {
@@ -173,6 +259,22 @@ proptest! {
         on_breaks in any::<bool>(),
     ) {
         fused_equals_general(seed, layout, mixture, ortho, inside, termination, on_breaks)
+            .map_err(TestCaseError::fail)?;
+    }
+
+    /// The same on lattices of boxes: the box lane kernels ([`crate::rays::SmallBox`]) give
+    /// the general path's bits.
+    #[test]
+    fn fused_box_kernel_matches_general_path(
+        seed in any::<u64>(),
+        layout in 0u8..3,
+        mixture in any::<bool>(),
+        ortho in any::<bool>(),
+        inside in any::<bool>(),
+        termination in prop_oneof![Just(0.0), Just(1e-4), Just(0.3)],
+        on_breaks in any::<bool>(),
+    ) {
+        fused_equals_general_lattice(seed, layout, mixture, ortho, inside, termination, on_breaks)
             .map_err(TestCaseError::fail)?;
     }
 }

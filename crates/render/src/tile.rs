@@ -8,8 +8,9 @@
 //!    crossing a contour ([`crate::runs::LaneExclusion`]), or shades them itself
 //!    ([`crate::crossings`]).
 //! 2. **Tents** ([`crate::fast`]): the fast mode, for small cells inside one band.
-//! 3. **One band** ([`crate::runs`]): a tetrahedron seen from outside whose values meet one
-//!    grey band: depth runs (constant colours) or direct compositing (the mixture option).
+//! 3. **One band** ([`crate::runs`]): a tetrahedron or a lattice box ([`crate::rays`]) seen
+//!    from outside whose values meet one grey band: depth runs (constant colours) or direct
+//!    compositing (the mixture option).
 //! 4. **Two bands** ([`crate::twoband`]): the same across a break between two touching bands.
 //! 5. **General**: scan conversion into fragments ([`crate::raster::scan_cell`]), each
 //!    integrated and composited on its own.
@@ -19,22 +20,20 @@
 
 use crate::cells::{CellField, ConvexCells};
 use crate::composite::{Compositing, TileBuffer};
-use crate::crossings::{scan_tet_crossings, CrossingShade};
+use crate::crossings::{scan_crossings, CrossingShade};
 use crate::fast::{scan_tent_depths, tent, Tent};
 use crate::integrate::{expm1_nonpositive, integrate_band, integrate_segment_with, BandKernel};
 use crate::layers::{draw_cell, finish_fragment, LayerCell, LayerContext, LayerScratch};
 use crate::output::TileRow;
-use crate::raster::{
-    scan_cell, CellSetup, Fragments, PixelRect, SetupError, SmallTet, TileScan, View,
-};
+use crate::raster::{scan_cell, CellSetup, Fragments, PixelRect, SetupError, TileScan, View};
+use crate::rays::LaneCell;
 use crate::runs::{
-    scan_tet_direct, scan_tet_direct_excluding, scan_tet_runs, scan_tet_runs_excluding,
-    LaneExclusion,
+    scan_direct, scan_direct_excluding, scan_runs, scan_runs_excluding, LaneExclusion,
 };
 use crate::slicing::for_each_piece;
 use crate::surfaces::Transparency;
 use crate::transfer::{ColorMode, TransferFunction};
-use crate::twoband::{scan_tet_two_bands_direct, scan_tet_two_bands_runs, TwoBands};
+use crate::twoband::{scan_two_bands_direct, scan_two_bands_runs, TwoBands};
 use crate::RenderOptions;
 
 /// Tests: turns the fused kernels off, so that their images can be compared with the general
@@ -337,12 +336,12 @@ fn draw_layered<M: ConvexCells + ?Sized>(
                     };
                     let (b, pixels) = (band as u32, buf.pixels_mut());
                     let counts = if view.perspective {
-                        scan_tet_crossings::<true>(
+                        scan_crossings::<true>(
                             setup, &tet, rect, scan, view, kern, b, below, &shade, thr, pixels,
                             frags,
                         )
                     } else {
-                        scan_tet_crossings::<false>(
+                        scan_crossings::<false>(
                             setup, &tet, rect, scan, view, kern, b, below, &shade, thr, pixels,
                             frags,
                         )
@@ -353,11 +352,11 @@ fn draw_layered<M: ConvexCells + ?Sized>(
                 _ if ctx.fused => {
                     let (b, runs) = (band as u32, buf.runs_mut());
                     let counts = if view.perspective {
-                        scan_tet_runs_excluding::<true>(
+                        scan_runs_excluding::<true>(
                             setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
                         )
                     } else {
-                        scan_tet_runs_excluding::<false>(
+                        scan_runs_excluding::<false>(
                             setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
                         )
                     };
@@ -367,11 +366,11 @@ fn draw_layered<M: ConvexCells + ?Sized>(
                 _ => {
                     let cm = ctx.tf.mode();
                     total += if view.perspective {
-                        scan_tet_direct_excluding::<true>(
+                        scan_direct_excluding::<true>(
                             setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
                         )
                     } else {
-                        scan_tet_direct_excluding::<false>(
+                        scan_direct_excluding::<false>(
                             setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
                         )
                     };
@@ -450,9 +449,9 @@ fn draw_tent<M: ConvexCells + ?Sized>(
     }
 }
 
-/// A tetrahedron seen from outside whose values meet one grey band: the fused kernels (depth
-/// runs, or the mixture option's direct compositing); the pixels they leave go the general
-/// way.
+/// A tetrahedron or a lattice box seen from outside whose values meet one grey band: the
+/// fused kernels (depth runs, or the mixture option's direct compositing); the pixels they
+/// leave go the general way.
 fn draw_one_band<M: ConvexCells + ?Sized>(
     ctx: &FrameContext<'_, M>,
     s: &mut TileScratch,
@@ -469,38 +468,65 @@ fn draw_one_band<M: ConvexCells + ?Sized>(
         setup,
         ..
     } = s;
-    let tet: SmallTet<'_> = setup.small_tet()?;
-    let (view, rect, thr, below) = (ctx.view, cell.rect, ctx.thr, ctx.below_end[band]);
+    let lanes = Lanes {
+        setup,
+        scan,
+        rect: cell.rect,
+    };
+    if let Some(tet) = setup.small_tet() {
+        return Some(one_band(ctx, &lanes, &tet, band, kern, buf, frags));
+    }
+    let cube = setup.small_box(ctx.view)?;
+    Some(one_band(ctx, &lanes, &cube, band, kern, buf, frags))
+}
+
+/// What a lane kernel reads of the tile beside its cell.
+struct Lanes<'s> {
+    setup: &'s CellSetup,
+    scan: &'s TileScan,
+    rect: PixelRect,
+}
+
+/// [`draw_one_band`] for one kind of lane cell.
+fn one_band<M: ConvexCells + ?Sized, C: LaneCell>(
+    ctx: &FrameContext<'_, M>,
+    lanes: &Lanes<'_>,
+    cell: &C,
+    band: usize,
+    kern: &BandKernel,
+    buf: &mut TileBuffer,
+    frags: &mut Fragments,
+) -> u64 {
+    let Lanes { setup, scan, rect } = *lanes;
+    let (view, thr, below) = (ctx.view, ctx.thr, ctx.below_end[band]);
     let (tf, kernels) = (ctx.tf, ctx.kernels);
     frags.count = 0;
     let none = LaneExclusion::NONE;
     if ctx.fused {
         let (b, runs) = (band as u32, buf.runs_mut());
         let counts = if view.perspective {
-            scan_tet_runs::<true>(setup, &tet, rect, scan, kern, b, below, runs, none, frags)
+            scan_runs::<true, _>(setup, cell, rect, scan, kern, b, below, runs, none, frags)
         } else {
-            scan_tet_runs::<false>(setup, &tet, rect, scan, kern, b, below, runs, none, frags)
+            scan_runs::<false, _>(setup, cell, rect, scan, kern, b, below, runs, none, frags)
         };
         buf.live -= counts.terminated;
-        return Some(
-            counts.fragments
-                + for_live(buf, frags, thr, |buf, q, p| {
-                    let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);
-                    accumulate_fragment(buf, tf, kernels, p, b, kern, len, f_in, f_out, thr);
-                }),
-        );
+        return counts.fragments
+            + for_live(buf, frags, thr, |buf, q, p| {
+                let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);
+                accumulate_fragment(buf, tf, kernels, p, b, kern, len, f_in, f_out, thr);
+            });
     }
     let cm = tf.mode();
     let n = if view.perspective {
-        scan_tet_direct::<true>(
-            setup, &tet, rect, scan, kern, below, cm, buf, thr, none, frags,
+        scan_direct::<true, _>(
+            setup, cell, rect, scan, kern, below, cm, buf, thr, none, frags,
         )
     } else {
-        scan_tet_direct::<false>(
-            setup, &tet, rect, scan, kern, below, cm, buf, thr, none, frags,
+        scan_direct::<false, _>(
+            setup, cell, rect, scan, kern, below, cm, buf, thr, none, frags,
         )
     };
-    Some(n + finish_direct(ctx, buf, frags, kern))
+    n + finish_direct(ctx, buf, frags, kern)
 }
 
 /// The pixels a direct kernel left, composited as the general path would (`add_all` with
@@ -525,8 +551,8 @@ fn finish_direct<M: ConvexCells + ?Sized>(
     })
 }
 
-/// A tetrahedron seen from outside across the break between two touching grey bands: the
-/// two-band kernels; the pixels they leave go the general way.
+/// A tetrahedron or a lattice box seen from outside across the break between two touching
+/// grey bands: the two-band kernels; the pixels they leave go the general way.
 fn draw_two_bands<M: ConvexCells + ?Sized>(
     ctx: &FrameContext<'_, M>,
     s: &mut TileScratch,
@@ -543,39 +569,58 @@ fn draw_two_bands<M: ConvexCells + ?Sized>(
         setup,
         ..
     } = s;
-    let tet = setup.small_tet()?;
     let two = TwoBands {
         lower,
         upper,
         index: k as u32,
     };
-    let (view, rect, thr) = (ctx.view, cell.rect, ctx.thr);
+    let lanes = Lanes {
+        setup,
+        scan,
+        rect: cell.rect,
+    };
+    if let Some(tet) = setup.small_tet() {
+        return Some(two_band(ctx, &lanes, &tet, &two, buf, frags));
+    }
+    let cube = setup.small_box(ctx.view)?;
+    Some(two_band(ctx, &lanes, &cube, &two, buf, frags))
+}
+
+/// [`draw_two_bands`] for one kind of lane cell.
+fn two_band<M: ConvexCells + ?Sized, C: LaneCell>(
+    ctx: &FrameContext<'_, M>,
+    lanes: &Lanes<'_>,
+    cell: &C,
+    two: &TwoBands<'_>,
+    buf: &mut TileBuffer,
+    frags: &mut Fragments,
+) -> u64 {
+    let Lanes { setup, scan, rect } = *lanes;
+    let (view, thr) = (ctx.view, ctx.thr);
     let (tf, kernels) = (ctx.tf, ctx.kernels);
     frags.count = 0;
     if ctx.fused {
         let pixels = buf.pixels_mut();
         let counts = if view.perspective {
-            scan_tet_two_bands_runs::<true>(setup, &tet, rect, scan, &two, thr, pixels, frags)
+            scan_two_bands_runs::<true, _>(setup, cell, rect, scan, two, thr, pixels, frags)
         } else {
-            scan_tet_two_bands_runs::<false>(setup, &tet, rect, scan, &two, thr, pixels, frags)
+            scan_two_bands_runs::<false, _>(setup, cell, rect, scan, two, thr, pixels, frags)
         };
         buf.live -= counts.terminated;
-        let b = k as u32;
-        return Some(
-            counts.fragments
-                + for_live(buf, frags, thr, |buf, q, p| {
-                    let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);
-                    accumulate_fragment(buf, tf, kernels, p, b, lower, len, f_in, f_out, thr);
-                }),
-        );
+        let (b, lower) = (two.index, two.lower);
+        return counts.fragments
+            + for_live(buf, frags, thr, |buf, q, p| {
+                let (len, f_in, f_out) = (frags.length[q], frags.f_in[q], frags.f_out[q]);
+                accumulate_fragment(buf, tf, kernels, p, b, lower, len, f_in, f_out, thr);
+            });
     }
     let cm = tf.mode();
     let n = if view.perspective {
-        scan_tet_two_bands_direct::<true>(setup, &tet, rect, scan, &two, cm, buf, thr, frags)
+        scan_two_bands_direct::<true, _>(setup, cell, rect, scan, two, cm, buf, thr, frags)
     } else {
-        scan_tet_two_bands_direct::<false>(setup, &tet, rect, scan, &two, cm, buf, thr, frags)
+        scan_two_bands_direct::<false, _>(setup, cell, rect, scan, two, cm, buf, thr, frags)
     };
-    Some(n + finish_direct(ctx, buf, frags, lower))
+    n + finish_direct(ctx, buf, frags, two.lower)
 }
 
 /// The general path: the cell's fragments (any convex cell, any field), each integrated —

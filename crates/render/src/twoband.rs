@@ -1,4 +1,5 @@
-//! The fused kernels for a tetrahedron whose values span two contiguous grey bands.
+//! The fused kernels for a tetrahedron or a lattice box ([`crate::rays`]) whose values span
+//! two contiguous grey bands.
 //!
 //! With several bands (the command line's default transfer function has four), most cells
 //! that do not fit inside one band cross exactly one break `b` between two bands that touch
@@ -23,9 +24,10 @@ use wide::f64x4 as V;
 
 use crate::composite::{PixelsMut, TileBuffer};
 use crate::integrate::{expm1_nonpositive_lanes, BandKernel, Segment};
-use crate::raster::{CellSetup, Fragments, PixelRect, SmallTet, TileScan};
-use crate::runs::{for_tet_groups, hand_back, hand_back_lanes, lanes, DepthKernel, RunCounts};
-use crate::runs::{TetGroup, LANES};
+use crate::raster::{CellSetup, Fragments, PixelRect, TileScan};
+use crate::rays::LaneCell;
+use crate::runs::{for_lane_groups, hand_back, hand_back_lanes, lanes, DepthKernel, RunCounts};
+use crate::runs::{LaneGroup, LANES};
 use crate::transfer::ColorMode;
 
 /// Two contiguous grey bands: `lower` (band `index`) ends where `upper` (band `index + 1`)
@@ -54,7 +56,7 @@ struct Cut {
 
 impl Cut {
     #[inline(always)]
-    fn new(g: &TetGroup, lo: V, b: V, hi: V) -> Self {
+    fn new(g: &LaneGroup, lo: V, b: V, hi: V) -> Self {
         let (f_lo, f_hi) = (g.f_in.fast_min(g.f_out), g.f_in.fast_max(g.f_out));
         let split = f_lo.simd_lt(b) & b.simd_lt(f_hi);
         let mut tb = V::ZERO;
@@ -73,7 +75,7 @@ impl Cut {
 
     /// The split lanes' two pieces as `(length, f_a, f_b)` in ray order.
     #[inline(always)]
-    fn pieces(&self, g: &TetGroup, b: V) -> [(V, V, V); 2] {
+    fn pieces(&self, g: &LaneGroup, b: V) -> [(V, V, V); 2] {
         [
             (g.len * (self.tb - V::ZERO), g.f_in, b),
             (g.len * (V::ONE - self.tb), b, g.f_out),
@@ -144,9 +146,9 @@ impl<'a> BandLanes<'a> {
 /// the kernel cannot take are appended to `rest`. Returns the fragments composited.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
-pub(crate) fn scan_tet_two_bands_direct<const PERSPECTIVE: bool>(
+pub(crate) fn scan_two_bands_direct<const PERSPECTIVE: bool, C: LaneCell>(
     setup: &CellSetup,
-    tet: &SmallTet<'_>,
+    tet: &C,
     rect: PixelRect,
     scan: &TileScan,
     two: &TwoBands<'_>,
@@ -164,7 +166,7 @@ pub(crate) fn scan_tet_two_bands_direct<const PERSPECTIVE: bool>(
         V::splat(two.upper.range().1),
     );
     let half = V::splat(0.5);
-    for_tet_groups::<PERSPECTIVE>(setup, tet, rect, scan, |g| {
+    for_lane_groups::<PERSPECTIVE, _>(setup, tet, rect, scan, |g| {
         let cut = Cut::new(g, lo, b, hi);
         if g.covered_bits & !cut.handled.to_bitmask() != 0 {
             hand_back(g, rest, &mut n_rest);
@@ -245,9 +247,9 @@ pub(crate) fn scan_tet_two_bands_direct<const PERSPECTIVE: bool>(
 /// colours); pixels the kernel cannot take are appended to `rest`.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
-pub(crate) fn scan_tet_two_bands_runs<const PERSPECTIVE: bool>(
+pub(crate) fn scan_two_bands_runs<const PERSPECTIVE: bool, C: LaneCell>(
     setup: &CellSetup,
-    tet: &SmallTet<'_>,
+    tet: &C,
     rect: PixelRect,
     scan: &TileScan,
     two: &TwoBands<'_>,
@@ -278,7 +280,7 @@ pub(crate) fn scan_tet_two_bands_runs<const PERSPECTIVE: bool>(
             two.upper
         }
     };
-    for_tet_groups::<PERSPECTIVE>(setup, tet, rect, scan, |g| {
+    for_lane_groups::<PERSPECTIVE, _>(setup, tet, rect, scan, |g| {
         let cut = Cut::new(g, lo, b, hi);
         // The pending run must be of one of the two bands (else the general path flushes it).
         let mut ours = 0u32;
