@@ -66,15 +66,10 @@ fn decode_lut() -> &'static [f32; 256] {
     })
 }
 
-/// Linear `[0, 1]` → sRGB code value.
+/// Linear `[0, 1]` → sRGB code value (the renderer's own encoding: the frame and its
+/// annotations round the same way).
 pub(crate) fn encode(x: f32) -> u8 {
-    let x = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
-    let s = if x <= 0.003_130_8 {
-        12.92 * x
-    } else {
-        1.055 * x.powf(1.0 / 2.4) - 0.055
-    };
-    (s * 255.0).round().clamp(0.0, 255.0) as u8
+    tetcloud_render::output::srgb8(f64::from(x))
 }
 
 /// The sRGB code value → linear.
@@ -216,19 +211,7 @@ impl<'a> Canvas<'a> {
 
     /// Composites a layer: each pixel gets `color` at opacity `alpha × coverage`.
     pub(crate) fn composite(&mut self, layer: &Layer, color: Lin, alpha: f32) {
-        for row in 0..layer.h {
-            for col in 0..layer.w {
-                let c = layer.cov[row * layer.w + col];
-                if c > 0.0 {
-                    self.blend(
-                        layer.x0 + col as i64,
-                        layer.y0 + row as i64,
-                        color,
-                        alpha * c,
-                    );
-                }
-            }
-        }
+        layer.for_each_covered(|x, y, c| self.blend(x, y, color, alpha * c));
     }
 }
 
@@ -249,7 +232,15 @@ pub(crate) struct Layer {
     /// The image size, which dilation must not leave.
     limit: (i64, i64),
     cov: Vec<f32>,
+    /// Per [`BLOCK`]² block (row-major, `blocks_w` a row): whether any pixel was set, so
+    /// that compositing and dilating skip the untouched rest (a box's edges cover a few
+    /// percent of a layer as large as the box's projection).
+    touched: Vec<bool>,
+    blocks_w: usize,
 }
+
+/// The side of a layer's blocks.
+const BLOCK: usize = 16;
 
 impl Layer {
     /// An empty layer over `region` (pixels touched by it), clipped to a `width × height`
@@ -263,6 +254,8 @@ impl Layer {
             h: 0,
             limit,
             cov: Vec::new(),
+            touched: Vec::new(),
+            blocks_w: 0,
         };
         if !region.is_finite() {
             return empty;
@@ -275,6 +268,7 @@ impl Layer {
             return empty;
         }
         let (w, h) = ((x1 - x0) as usize, (y1 - y0) as usize);
+        let blocks_w = w.div_ceil(BLOCK);
         Self {
             x0,
             y0,
@@ -282,6 +276,8 @@ impl Layer {
             h,
             limit,
             cov: vec![0.0; w * h],
+            touched: vec![false; blocks_w * h.div_ceil(BLOCK)],
+            blocks_w,
         }
     }
 
@@ -331,8 +327,25 @@ impl Layer {
         {
             return;
         }
-        let k = row as usize * self.w + col as usize;
+        let (row, col) = (row as usize, col as usize);
+        let k = row * self.w + col;
         self.cov[k] = self.cov[k].max(c.min(1.0));
+        self.touched[(row / BLOCK) * self.blocks_w + col / BLOCK] = true;
+    }
+
+    /// Calls `f(x, y, coverage)` for every covered image pixel, each once.
+    fn for_each_covered(&self, mut f: impl FnMut(i64, i64, f32)) {
+        for (b, _) in self.touched.iter().enumerate().filter(|(_, &t)| t) {
+            let (r0, c0) = ((b / self.blocks_w) * BLOCK, (b % self.blocks_w) * BLOCK);
+            for row in r0..(r0 + BLOCK).min(self.h) {
+                for col in c0..(c0 + BLOCK).min(self.w) {
+                    let c = self.cov[row * self.w + col];
+                    if c > 0.0 {
+                        f(self.x0 + col as i64, self.y0 + row as i64, c);
+                    }
+                }
+            }
+        }
     }
 
     /// A round-capped line of `width` pixels from `a` to `b` (continuous pixel coordinates),
@@ -477,12 +490,19 @@ impl Layer {
         if !r.is_finite() {
             return;
         }
-        for row in 0..self.h {
+        // Only the rows and columns near `r`; the exact test below decides.
+        let near = |lo: f64, hi: f64, origin: i64, n: usize| {
+            let a = ((lo - origin as f64).floor() - 1.0).clamp(0.0, n as f64) as usize;
+            let b = ((hi - origin as f64).ceil() + 1.0).clamp(0.0, n as f64) as usize;
+            a..b
+        };
+        let cols = near(r.x0, r.x1, self.x0, self.w);
+        for row in near(r.y0, r.y1, self.y0, self.h) {
             let y = (self.y0 + row as i64) as f64 + 0.5;
             if y < r.y0 || y > r.y1 {
                 continue;
             }
-            for col in 0..self.w {
+            for col in cols.clone() {
                 let x = (self.x0 + col as i64) as f64 + 0.5;
                 if x >= r.x0 && x <= r.x1 {
                     self.cov[row * self.w + col] = 0.0;
@@ -545,18 +565,11 @@ impl Layer {
         }
         // Splat each covered pixel over the disc (cost ∝ covered pixels: thin strokes are
         // cheap however large their layer).
-        for row in 0..self.h {
-            for col in 0..self.w {
-                let c = self.cov[row * self.w + col];
-                if c <= 0.0 {
-                    continue;
-                }
-                let (x, y) = (self.x0 + col as i64, self.y0 + row as i64);
-                for &(dx, dy, w) in &offsets {
-                    out.put(x + dx, y + dy, c * w);
-                }
+        self.for_each_covered(|x, y, c| {
+            for &(dx, dy, w) in &offsets {
+                out.put(x + dx, y + dy, c * w);
             }
-        }
+        });
         out
     }
 

@@ -274,6 +274,26 @@ pub fn annotate(image: &mut RgbaImage, camera: &Camera, spec: &Annotations) -> D
     cx.drawn
 }
 
+/// Where the legend of `spec` would put its panel on a `width × height` image (what
+/// [`annotate`] reports as [`Drawn::legend_panel`]), laid out without drawing anything; `None`
+/// without a legend or when it does not fit.
+#[must_use]
+pub fn legend_panel(width: u32, height: u32, spec: &Annotations) -> Option<Rect> {
+    let legend = spec.legend.as_ref()?;
+    if width == 0 || height == 0 {
+        return None;
+    }
+    // Never written: the layout reads only the canvas's size.
+    let mut image = RgbaImage::new(width, height);
+    let cx = Ctx {
+        canvas: Canvas::new(&mut image),
+        m: Metrics::new(width, height, &spec.style),
+        occupied: Occupied::default(),
+        drawn: Drawn::default(),
+    };
+    legend::layout(&cx, legend).map(|lay| lay.panel())
+}
+
 /// Sizes in pixels derived from the label height.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Metrics {

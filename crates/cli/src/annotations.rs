@@ -15,7 +15,7 @@
 //! legend's panel width kept free on the right ([`legend_reserve`]).
 
 use image::{Rgb, RgbImage, RgbaImage};
-use tetcloud_annotate::{annotate, Annotations, Axes, Legend};
+use tetcloud_annotate::{annotate, legend_panel, Annotations, Axes, Legend};
 use tetcloud_geom::DVec3;
 use tetcloud_render::{Camera, TransferFunction};
 
@@ -90,13 +90,8 @@ pub fn describe(d: &Describe<'_>) -> Annotations {
 #[must_use]
 pub fn legend_reserve(camera: &Camera, legend: &Legend) -> f64 {
     let (w, h) = (camera.width(), camera.height());
-    let mut blank = RgbaImage::new(w, h);
-    let drawn = annotate(
-        &mut blank,
-        camera,
-        &Annotations::new().with_legend(legend.clone()),
-    );
-    match drawn.legend_panel {
+    let panel = legend_panel(w, h, &Annotations::new().with_legend(legend.clone()));
+    match panel {
         Some(panel) => {
             let gap = 16.0 * f64::from(w.min(h)) / 512.0;
             ((f64::from(w) - panel.x0 + gap) / f64::from(w)).clamp(0.0, 0.45)

@@ -19,7 +19,7 @@ use pyo3::types::PyDict;
 use tetcloud_geom::DVec3;
 use tetcloud_gradient::{vertex_gradients, Estimator};
 use tetcloud_order::{PowerSort, SortDirection, View};
-use tetcloud_render::output::srgb_encode;
+use tetcloud_render::output::srgb8;
 use tetcloud_render::{
     render_appearance, Appearance, Background, Image, Projection, RenderOptions, RenderStats,
 };
@@ -301,7 +301,7 @@ pub fn encode_png(
             let alpha = f64::from(a[[j, i, 3]]);
             for k in 0..3 {
                 let x = f64::from(a[[j, i, k]]) + (1.0 - alpha) * b[k];
-                rgb.push((srgb_encode(x) * 255.0).round() as u8);
+                rgb.push(srgb8(x));
             }
         }
     }

@@ -67,6 +67,75 @@ pub fn srgb_encode(x: f64) -> f64 {
     }
 }
 
+/// The 8-bit sRGB code of linear `x`: `(srgb_encode(x) · 255).round()`, bit for bit, from the
+/// table of the 255 inputs where the code steps up (bisected once from that very formula)
+/// instead of a `powf` per channel. NaN gives 0, as the formula does.
+#[must_use]
+#[inline]
+pub fn srgb8(x: f64) -> u8 {
+    // `!(x > 0)` also takes NaN.
+    if !(x > 0.0) {
+        return 0;
+    }
+    if x >= 1.0 {
+        return 255;
+    }
+    let tables = srgb8_tables();
+    // The code at the start of `x`'s bucket (`x · BUCKETS` is exact: a power of two), then up
+    // the steps inside it: at most one, as no bucket holds two.
+    let mut code = tables.bucket_start[(x * SRGB8_BUCKETS as f64) as usize];
+    while code < 255 && tables.steps[usize::from(code)] <= x {
+        code += 1;
+    }
+    code
+}
+
+/// Buckets of `[0, 1)` in [`srgb8`]'s second table: fine enough that none holds two steps
+/// (the steepest part, near 0, climbs 12.92 · 255 codes per unit).
+const SRGB8_BUCKETS: usize = 4096;
+
+/// [`srgb8`]'s tables.
+struct Srgb8Tables {
+    /// `steps[k − 1]`: the least `x ∈ [0, 1]` whose code is at least `k`.
+    steps: [f64; 255],
+    /// The code at `b / SRGB8_BUCKETS`.
+    bucket_start: Vec<u8>,
+}
+
+/// The formula [`srgb8`] tabulates.
+fn srgb8_formula(x: f64) -> u8 {
+    (srgb_encode(x) * 255.0).round() as u8
+}
+
+/// The steps are bisected over the bit patterns of positive `f64`s, which increase with the
+/// value; the formula only rises with `x`, so the tables give its answer everywhere (tested
+/// on both sides of every step).
+fn srgb8_tables() -> &'static Srgb8Tables {
+    static TABLES: std::sync::OnceLock<Srgb8Tables> = std::sync::OnceLock::new();
+    TABLES.get_or_init(|| {
+        let steps = std::array::from_fn(|k| {
+            let code = k as u8 + 1;
+            let (mut lo, mut hi) = (0f64.to_bits(), 1f64.to_bits());
+            while hi - lo > 1 {
+                let mid = lo + (hi - lo) / 2;
+                if srgb8_formula(f64::from_bits(mid)) >= code {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            f64::from_bits(hi)
+        });
+        let bucket_start = (0..SRGB8_BUCKETS)
+            .map(|b| srgb8_formula(b as f64 / SRGB8_BUCKETS as f64))
+            .collect();
+        Srgb8Tables {
+            steps,
+            bucket_start,
+        }
+    })
+}
+
 /// One row of a tile of an [`Image`]: colour and transmittance.
 pub(crate) type TileRow<'a> = (&'a mut [[f64; 3]], &'a mut [[f64; 3]]);
 
@@ -219,14 +288,20 @@ impl Image {
     /// sRGB 8-bit pixels composited over the background, row-major RGB.
     #[must_use]
     pub fn to_srgb8(&self, bg: &Background) -> Vec<u8> {
-        let mut out = Vec::with_capacity(self.color.len() * 3);
-        for j in 0..self.height {
-            for i in 0..self.width {
-                for x in self.over(i, j, bg) {
-                    out.push((srgb_encode(x) * 255.0).round() as u8);
+        use rayon::prelude::*;
+        let mut out = vec![0u8; self.color.len() * 3];
+        let row = self.width as usize * 3;
+        if row == 0 {
+            return out;
+        }
+        out.par_chunks_mut(row).enumerate().for_each(|(j, line)| {
+            for (i, px) in line.chunks_exact_mut(3).enumerate() {
+                let c = self.over(i as u32, j as u32, bg);
+                for (o, x) in px.iter_mut().zip(c) {
+                    *o = srgb8(x);
                 }
             }
-        }
+        });
         out
     }
 
@@ -275,6 +350,38 @@ impl Image {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn srgb8_table_is_the_formula() {
+        use rand::{Rng, SeedableRng};
+        let steps = &srgb8_tables().steps;
+        for w in steps.windows(2) {
+            let next_bucket = ((w[0] * SRGB8_BUCKETS as f64).floor() + 1.0) / SRGB8_BUCKETS as f64;
+            assert!(w[1] >= next_bucket, "two steps in one bucket at {}", w[0]);
+        }
+        for (k, &step) in steps.iter().enumerate() {
+            let below = f64::from_bits(step.to_bits() - 1);
+            assert_eq!(srgb8(step), srgb8_formula(step), "step {k}");
+            assert_eq!(srgb8(below), srgb8_formula(below), "below step {k}");
+            assert_eq!(srgb8_formula(step), k as u8 + 1);
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..200_000 {
+            let x: f64 = rng.gen_range(-0.1..1.1);
+            assert_eq!(srgb8(x), srgb8_formula(x), "{x}");
+        }
+        for x in [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -0.0,
+            0.0,
+            1.0,
+            1e-300,
+        ] {
+            assert_eq!(srgb8(x), srgb8_formula(x), "{x}");
+        }
+    }
 
     #[test]
     fn exr_round_trip() {
