@@ -73,8 +73,7 @@ pub fn srgb_encode(x: f64) -> f64 {
 #[must_use]
 #[inline]
 pub fn srgb8(x: f64) -> u8 {
-    // `!(x > 0)` also takes NaN.
-    if !(x > 0.0) {
+    if x.is_nan() || x <= 0.0 {
         return 0;
     }
     if x >= 1.0 {
