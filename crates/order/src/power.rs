@@ -322,7 +322,7 @@ impl<'m> PowerSort<'m> {
                 }
                 Ok(())
             })?;
-        let clusters = Clusters::find(&neighbors, &cospherical, &order);
+        let clusters = Clusters::find(mesh, &neighbors, &cospherical, &order);
         drop(cospherical);
         Ok(PowerSort {
             mesh,
@@ -522,6 +522,32 @@ impl<'m> PowerSort<'m> {
         view: &View,
     ) -> Result<(Vec<u32>, usize), OrderError> {
         let cluster_of = |rep: u32| cl.of_slot[self.rank[rep as usize] as usize] as usize;
+        // First each cluster's own order, cluster by cluster: clusters are numbered in slot
+        // order, so this walks the mesh's arrays in memory order (in the sorted order it
+        // would jump across the whole mesh for every cluster's faces and points).
+        let mut ordered = vec![0u32; self.centers.len()];
+        let mut jobs: Vec<(std::ops::Range<usize>, &mut [u32])> = Vec::new();
+        let mut rest: &mut [u32] = &mut ordered;
+        for first in (0..cl.len()).step_by(CHUNK) {
+            let clusters = first..(first + CHUNK).min(cl.len());
+            let size = (cl.start[clusters.end] - cl.start[clusters.start]) as usize;
+            let (head, tail) = rest.split_at_mut(size);
+            jobs.push((clusters, head));
+            rest = tail;
+        }
+        let tested = jobs
+            .into_par_iter()
+            .map(|(clusters, out)| {
+                let (mut at, mut tested) = (0, 0);
+                for c in clusters {
+                    let len = cl.members(c).len();
+                    tested += self.order_cluster(cl, c, view, &mut out[at..at + len])?;
+                    at += len;
+                }
+                Ok::<usize, OrderError>(tested)
+            })
+            .try_reduce(|| 0, |a, b| Ok(a + b))?;
+        // Then the clusters in the sorted order of their representatives.
         let mut cells = vec![0u32; self.centers.len()];
         let mut jobs: Vec<(&[u32], &mut [u32])> = Vec::new();
         let mut rest: &mut [u32] = &mut cells;
@@ -531,19 +557,15 @@ impl<'m> PowerSort<'m> {
             jobs.push((run, head));
             rest = tail;
         }
-        let tested = jobs
-            .into_par_iter()
-            .map(|(run, out)| {
-                let (mut at, mut tested) = (0, 0);
-                for &rep in run {
-                    let c = cluster_of(rep);
-                    let len = cl.members(c).len();
-                    tested += self.order_cluster(cl, c, view, &mut out[at..at + len])?;
-                    at += len;
-                }
-                Ok::<usize, OrderError>(tested)
-            })
-            .try_reduce(|| 0, |a, b| Ok(a + b))?;
+        jobs.into_par_iter().for_each(|(run, out)| {
+            let mut at = 0;
+            for &rep in run {
+                let c = cluster_of(rep);
+                let own = &ordered[cl.start[c] as usize..cl.start[c + 1] as usize];
+                out[at..at + own.len()].copy_from_slice(own);
+                at += own.len();
+            }
+        });
         Ok((cells, tested))
     }
 

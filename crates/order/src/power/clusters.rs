@@ -20,7 +20,7 @@
 //! circumsphere (`insphere` = `On`, the same exact call that certifies the face). Meshes without
 //! such faces (points in general position) keep the per-tet path with no extra cost.
 
-use tetcloud_geom::{DVec3, Orientation};
+use tetcloud_geom::{DVec3, Orientation, TetMesh};
 
 use super::PowerSort;
 use crate::{Cycle, OrderError, View};
@@ -39,6 +39,21 @@ pub(crate) struct Clusters {
     pub(crate) internal: Vec<u8>,
     /// The representative tet of each tet's cluster, by tet id.
     pub(crate) rep_of_tet: Vec<u32>,
+    /// The internal faces of each cluster of at most [`SMALL`] members, cluster by cluster
+    /// (`faces[face_start[c]..face_start[c + 1]]`), in the order the members and their faces
+    /// come: what the per-view side tests read, in memory order (through the mesh they would
+    /// load a far-away tet for every face).
+    faces: Vec<ClusterFace>,
+    face_start: Vec<u32>,
+}
+
+/// A face between two members of a small cluster: their local indices (the member in the
+/// lower slot first) and the face's vertices as that member sees it.
+#[derive(Clone, Copy, Debug)]
+struct ClusterFace {
+    near: u8,
+    far: u8,
+    vertices: [u32; 3],
 }
 
 fn find(parent: &mut [u32], mut x: u32) -> u32 {
@@ -53,7 +68,12 @@ fn find(parent: &mut [u32], mut x: u32) -> u32 {
 impl Clusters {
     /// Clusters from the cospherical face masks (`cospherical[slot]` bit `i`: face `i` leads to
     /// a higher slot with the same sphere); `None` when no two tets share a sphere.
-    pub(crate) fn find(neighbors: &[[u32; 4]], cospherical: &[u8], order: &[u32]) -> Option<Self> {
+    pub(crate) fn find(
+        mesh: &TetMesh,
+        neighbors: &[[u32; 4]],
+        cospherical: &[u8],
+        order: &[u32],
+    ) -> Option<Self> {
         if cospherical.iter().all(|&m| m == 0) {
             return None;
         }
@@ -95,7 +115,7 @@ impl Clusters {
             members[fill[c] as usize] = slot as u32;
             fill[c] += 1;
         }
-        let internal = neighbors
+        let internal: Vec<u8> = neighbors
             .iter()
             .enumerate()
             .map(|(slot, row)| {
@@ -113,12 +133,39 @@ impl Clusters {
             let rep = members[start[of_slot[slot] as usize] as usize];
             rep_of_tet[order[slot] as usize] = order[rep as usize];
         }
+        let (mut faces, mut face_start) = (Vec::new(), Vec::with_capacity(sizes.len() + 1));
+        for c in 0..sizes.len() {
+            face_start.push(faces.len() as u32);
+            let own = &members[start[c] as usize..start[c + 1] as usize];
+            if own.len() > SMALL {
+                continue;
+            }
+            for (k, &slot) in own.iter().enumerate() {
+                let mask = internal[slot as usize];
+                for (i, &ns) in neighbors[slot as usize].iter().enumerate() {
+                    if mask & (1 << i) == 0 || ns < slot {
+                        continue;
+                    }
+                    let Some(kn) = own.iter().position(|&s| s == ns) else {
+                        continue;
+                    };
+                    faces.push(ClusterFace {
+                        near: k as u8,
+                        far: kn as u8,
+                        vertices: mesh.face_vertices(order[slot as usize] as usize, i),
+                    });
+                }
+            }
+        }
+        face_start.push(faces.len() as u32);
         Some(Self {
             members,
             start,
             of_slot,
             internal,
             rep_of_tet,
+            faces,
+            face_start,
         })
     }
 
@@ -137,52 +184,34 @@ impl Clusters {
 const SMALL: usize = 8;
 
 impl PowerSort<'_> {
-    /// The side test of face `i` of the tet in `slot` for `view`: `(from, to)` in the order
-    /// the exact constraint demands, as `(slot, neighbour slot)`, or `None` on the plane.
-    #[inline]
-    fn constraint(&self, slot: u32, i: usize, view: &View) -> Option<(u32, u32)> {
-        let ns = self.neighbors[slot as usize][i];
-        let t = self.order[slot as usize] as usize;
-        let [a, b, c] = self.mesh.face_vertices(t, i);
-        let p = &self.mesh.points;
-        match view.side_of(p[a as usize], p[b as usize], p[c as usize]) {
-            Orientation::Negative => Some((slot, ns)),
-            Orientation::Positive => Some((ns, slot)),
-            Orientation::Zero => None,
-        }
-    }
-
-    /// [`PowerSort::order_cluster`] for at most [`SMALL`] members: successor bit sets and
-    /// in-degrees on the stack, the lowest ready member first.
+    /// [`PowerSort::order_cluster`] for cluster `c` of at most [`SMALL`] members: its faces'
+    /// side tests from the cluster's own list, successor bit sets and in-degrees on the stack,
+    /// the lowest ready member first.
     fn order_small_cluster(
         &self,
         clusters: &Clusters,
-        members: &[u32],
+        c: usize,
         view: &View,
         out: &mut [u32],
     ) -> Result<usize, OrderError> {
+        let members = clusters.members(c);
         let m = members.len();
-        let local = |slot: u32| members.iter().position(|&s| s == slot);
         let mut successors = [0u8; SMALL];
         let mut indegree = [0u8; SMALL];
-        let mut tested = 0;
-        for (k, &slot) in members.iter().enumerate() {
-            let mask = clusters.internal[slot as usize];
-            for i in 0..4 {
-                let ns = self.neighbors[slot as usize][i];
-                if mask & (1 << i) == 0 || ns < slot {
-                    continue;
-                }
-                let Some(kn) = local(ns) else { continue };
-                tested += 1;
-                let Some((from, _)) = self.constraint(slot, i, view) else {
-                    continue;
-                };
-                let (from, to) = if from == slot { (k, kn) } else { (kn, k) };
-                successors[from] |= 1 << to;
-                indegree[to] += 1;
-            }
+        let faces =
+            &clusters.faces[clusters.face_start[c] as usize..clusters.face_start[c + 1] as usize];
+        let p = &self.mesh.points;
+        for face in faces {
+            let [a, b, cc] = face.vertices;
+            let (from, to) = match view.side_of(p[a as usize], p[b as usize], p[cc as usize]) {
+                Orientation::Negative => (face.near, face.far),
+                Orientation::Positive => (face.far, face.near),
+                Orientation::Zero => continue,
+            };
+            successors[usize::from(from)] |= 1 << to;
+            indegree[usize::from(to)] += 1;
         }
+        let tested = faces.len();
         let mut done = 0u8;
         for slot_out in out.iter_mut().take(m) {
             let Some(k) = (0..m).find(|&k| done & (1 << k) == 0 && indegree[k] == 0) else {
@@ -231,7 +260,7 @@ impl PowerSort<'_> {
             return Ok(0);
         }
         if members.len() <= SMALL {
-            return self.order_small_cluster(clusters, members, view, out);
+            return self.order_small_cluster(clusters, c, view, out);
         }
         let mut tested = 0;
         let m = members.len();
