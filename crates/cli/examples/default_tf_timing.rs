@@ -5,9 +5,10 @@
 //!
 //! `cargo run --release -p tetcloud-cli --example default_tf_timing -- [runs]` prints, per
 //! transfer function (the default's ramp with 1, 2, 4 and 8 bands in each colour mode, plus
-//! the saturated top band), the band count, the minimum frame time over `runs` (default 5; order
-//! excluded), the fragments and ns per fragment of the tile phase (the renderer's
-//! `tiles_seconds / fragments`), and the ratio to the one-band frame. Run on a quiet machine.
+//! the saturated top band), the band count, the median frame time over `runs` rounds (default
+//! 5; order excluded; the cases interleaved in each round), the fragments and the median ns per
+//! fragment of the tile phase (the renderer's `tiles_seconds / fragments`), and the ratio to
+//! the one-band frame's.
 
 #![allow(missing_docs, clippy::unwrap_used)]
 
@@ -82,15 +83,18 @@ fn main() {
         }
     }
     let surfaces = Surfaces::none();
-    let mut base = None;
-    for (name, tf) in &cases {
-        let look = Appearance {
-            transfer: tf,
-            surfaces: &surfaces,
-            gradients: None,
-        };
-        let (mut best, mut best_ns, mut fragments) = (f64::INFINITY, f64::INFINITY, 0);
-        for _ in 0..runs {
+    // Interleaved (every case once per round), so that the shared machine's load drifts over
+    // all cases alike; the median per case is quoted.
+    let mut frame_s = vec![Vec::new(); cases.len()];
+    let mut ns = vec![Vec::new(); cases.len()];
+    let mut fragments = vec![0u64; cases.len()];
+    for _ in 0..runs {
+        for (k, (_, tf)) in cases.iter().enumerate() {
+            let look = Appearance {
+                transfer: tf,
+                surfaces: &surfaces,
+                gradients: None,
+            };
             let t = std::time::Instant::now();
             let out = render_appearance(
                 &mesh,
@@ -102,16 +106,24 @@ fn main() {
                 None,
             )
             .unwrap();
-            best = best.min(t.elapsed().as_secs_f64());
+            frame_s[k].push(t.elapsed().as_secs_f64());
             let st = out.stats;
-            best_ns = best_ns.min(st.tiles_seconds * 1e9 / st.fragments.max(1) as f64);
-            fragments = st.fragments;
+            ns[k].push(st.tiles_seconds * 1e9 / st.fragments.max(1) as f64);
+            fragments[k] = st.fragments;
         }
-        let ratio = base.map_or(1.0, |b| best_ns / b);
-        base.get_or_insert(best_ns);
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let base = median(&mut ns[0].clone());
+    for (k, (name, tf)) in cases.iter().enumerate() {
+        let (frame, per) = (median(&mut frame_s[k]), median(&mut ns[k]));
         println!(
-            "{name:>30}: {:>2} bands, frame {best:.3} s, {fragments} fragments, {best_ns:.1} ns/fragment ({ratio:.2}x one band)",
-            tf.bands().len()
+            "{name:>30}: {:>2} bands, frame {frame:.3} s, {} fragments, {per:.1} ns/fragment ({:.2}x one band)",
+            tf.bands().len(),
+            fragments[k],
+            per / base
         );
     }
 }

@@ -26,7 +26,8 @@ use crate::composite::{PixelsMut, TileBuffer};
 use crate::integrate::{expm1_nonpositive_lanes, BandKernel, Segment};
 use crate::raster::{CellSetup, Fragments, PixelRect, TileScan};
 use crate::rays::LaneCell;
-use crate::runs::{for_lane_groups, hand_back, hand_back_lanes, lanes, DepthKernel, RunCounts};
+use crate::runs::{add_to_runs, for_lane_groups, hand_back, hand_back_lanes, lanes, same_band};
+use crate::runs::{DepthKernel, RunCounts};
 use crate::runs::{LaneGroup, LANES};
 use crate::transfer::ColorMode;
 
@@ -310,8 +311,20 @@ pub(crate) fn scan_two_bands_runs<const PERSPECTIVE: bool, C: LaneCell>(
                 d_split[n] = in_lower.select(dl.depth(len, fa, fb), du.depth(len, fa, fb));
             }
         }
-        let (d_whole, d_split) = (d_whole.to_array(), d_split.map(|v| v.to_array()));
         let (rising, upper) = (cut.rising.to_bitmask(), cut.upper.to_bitmask());
+        if split_bits == 0 && todo == g.covered_bits {
+            // Every lane's piece continues its pixel's pending run (the common case inside
+            // a band): only depth to add, on lanes, as scan_runs does — bitwise the loop
+            // below, which adds the same depths to the same runs.
+            let run = &run_band[g.base..g.base + LANES];
+            let stays = (same_band(run, k_upper) & upper) | (same_band(run, k_lower) & !upper);
+            if todo & !stays == 0 {
+                let (c, d) = (g.covered, d_whole);
+                add_to_runs(run_depth, run_limit, g.base, c, c, d, &mut counts);
+                return;
+            }
+        }
+        let (d_whole, d_split) = (d_whole.to_array(), d_split.map(|v| v.to_array()));
         // The runs to composite: the pending one where the first piece's band differs, and
         // the first piece's where a split changes band. Their `expm1`s in lanes.
         let old = lanes(run_depth, g.base);
@@ -329,7 +342,12 @@ pub(crate) fn scan_two_bands_runs<const PERSPECTIVE: bool, C: LaneCell>(
             let start = if change { 0.0 } else { old[l] };
             mid_run[l] = start + if split { d_split[0][l] } else { d_whole[l] };
         }
-        let em1_old = expm1_nonpositive_lanes(-V::new(flush_old)).to_array();
+        // (Skipped where no lane changes band: then no run is composited here.)
+        let em1_old = if flush_old.iter().any(|&d| d != 0.0) {
+            expm1_nonpositive_lanes(-V::new(flush_old)).to_array()
+        } else {
+            [0.0; LANES]
+        };
         let em1_mid = if split_bits != 0 {
             expm1_nonpositive_lanes(-V::new(mid_run)).to_array()
         } else {
