@@ -411,9 +411,9 @@ impl Prepared {
     /// When the mesh cannot be ordered (e.g. a flat tetrahedron for the power sort).
     pub fn orderer(&self) -> anyhow::Result<Orderer<'_>> {
         Ok(match &self.cells {
-            Cells::Delaunay(m) => {
-                Orderer::Power(PowerSort::new(m).context("cannot prepare the visibility order")?)
-            }
+            Cells::Delaunay(m) => Orderer::Power(Box::new(
+                PowerSort::new(m).context("cannot prepare the visibility order")?,
+            )),
             Cells::Tets { cells, .. } => Orderer::Mpvo(Mpvo::new(cells), cells),
             Cells::Lattice(c) => Orderer::Lattice(lattice_of(c)?),
         })
@@ -669,7 +669,7 @@ fn view_of(camera: &Camera) -> anyhow::Result<View> {
 /// The view-independent part of ordering, per kind of cells.
 pub enum Orderer<'a> {
     /// Delaunay meshes.
-    Power(PowerSort<'a>),
+    Power(Box<PowerSort<'a>>),
     /// Tetrahedra from files and grids.
     Mpvo(Mpvo<'a>, &'a CellMesh),
     /// Lattice boxes.
