@@ -173,7 +173,7 @@ pub(crate) fn draw_cell<M: ConvexCells + ?Sized>(
 /// Draws one tetrahedron (of the mesh, or of a split box) with its contour layers and clip
 /// planes.
 #[allow(clippy::too_many_arguments)]
-fn draw_tet(
+pub(crate) fn draw_tet(
     ctx: &LayerContext<'_>,
     points: &[DVec3],
     values: &[f64],
@@ -214,7 +214,7 @@ fn add_clips(ctx: &LayerContext<'_>, setup: &mut CellSetup, cut: u8) {
 /// The front-to-back order of the five tetrahedra of a split box: `tets[0]` is the central
 /// one, each other shares a face with it and is drawn first when the eye is on its side of
 /// that face (exact `orient3d`; `orient3d_direction` for orthographic views).
-fn split_order(points: &[DVec3], tets: &[[u32; 4]; 5], view: &View) -> [usize; 5] {
+pub(crate) fn split_order(points: &[DVec3], tets: &[[u32; 4]; 5], view: &View) -> [usize; 5] {
     let central = tets[0];
     let (mut front, mut back) = ([0usize; 4], [0usize; 4]);
     let (mut nf, mut nb) = (0, 0);

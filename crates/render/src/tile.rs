@@ -18,12 +18,14 @@
 //! Pixels a fused kernel cannot take come back as fragments and go through the general
 //! path's arithmetic, so every path gives the general path's bits (tested).
 
-use crate::cells::{CellField, ConvexCells};
+use crate::cells::{CellField, ConvexCells, TET_FACES};
 use crate::composite::{Compositing, TileBuffer};
 use crate::crossings::{scan_crossings, CrossingShade};
 use crate::fast::{scan_tent_depths, tent, Tent};
 use crate::integrate::{expm1_nonpositive, integrate_band, integrate_segment_with, BandKernel};
-use crate::layers::{draw_cell, finish_fragment, LayerCell, LayerContext, LayerScratch};
+use crate::layers::{
+    draw_cell, draw_tet, finish_fragment, split_order, LayerCell, LayerContext, LayerScratch,
+};
 use crate::output::TileRow;
 use crate::raster::{scan_cell, CellSetup, Fragments, PixelRect, SetupError, TileScan, View};
 use crate::rays::LaneCell;
@@ -35,6 +37,7 @@ use crate::surfaces::Transparency;
 use crate::transfer::{ColorMode, TransferFunction};
 use crate::twoband::{scan_two_bands_direct, scan_two_bands_runs, TwoBands};
 use crate::RenderOptions;
+use tetcloud_geom::{simplex::tet_gradient, DVec3};
 
 /// Tests: turns the fused kernels off, so that their images can be compared with the general
 /// path's (which must give the same bits).
@@ -273,7 +276,9 @@ fn draw<M: ConvexCells + ?Sized>(
 /// A cell holding contours or cut by a clip plane. A tetrahedron seen from outside in one
 /// grey band takes the fused kernels, which leave the lanes that cross a contour value (or
 /// come close to one) to be finished, or redone exactly, with their layers; for one opaque or
-/// translucent contour the crossings are shaded in lanes too. Other cells go pixel by pixel.
+/// translucent contour the crossings are shaded in lanes too. A box holding contours is split
+/// into its five tetrahedra (in their own visibility order), each taking the same route.
+/// Other cells go pixel by pixel.
 fn draw_layered<M: ConvexCells + ?Sized>(
     ctx: &FrameContext<'_, M>,
     s: &mut TileScratch,
@@ -281,110 +286,59 @@ fn draw_layered<M: ConvexCells + ?Sized>(
 ) -> u64 {
     let layers = ctx.layers;
     let verts = ctx.mesh.cell_vertices(cell.id);
+    let fused = (ctx.fused || ctx.direct) && layers.surfaces.clips().is_empty();
+    let alone = cell.kernel.filter(|_| fused && cell.alone);
+    if let (Some(kernel), 4) = (alone, verts.len()) {
+        if let CellField::Linear { gradient, .. } = ctx.mesh.cell_field(cell.id, ctx.values) {
+            let ids = [verts[0], verts[1], verts[2], verts[3]];
+            if let Some(n) = layered_tet(ctx, s, ids, gradient, cell.rect, kernel) {
+                return n;
+            }
+        }
+    }
+    let split = alone
+        .zip(ctx.mesh.split_tets(cell.id))
+        .filter(|_| layers.surfaces.has_level_in(cell.lo, cell.hi));
+    if let Some((kernel, tets)) = split {
+        let points = ctx.mesh.points();
+        let mut total = 0;
+        for t in split_order(points, &tets, ctx.view) {
+            let ids = tets[t];
+            let p = ids.map(|v| points[v as usize]);
+            let f = ids.map(|v| ctx.values[v as usize]);
+            let gradient = tet_gradient(p, f).unwrap_or(DVec3::ZERO);
+            let field = CellField::Linear {
+                origin: p[0],
+                value: f[0],
+                gradient,
+            };
+            // As layers::draw_tet prepares it (no clip planes here).
+            s.setup
+                .prepare_cell(points, &ids, TET_FACES, field, ctx.view);
+            total += match layered_tet(ctx, s, ids, gradient, cell.rect, kernel) {
+                Some(n) => n,
+                None => draw_tet(
+                    layers,
+                    points,
+                    ctx.values,
+                    ids,
+                    cell.rect,
+                    &mut s.setup,
+                    &s.scan,
+                    &mut s.buf,
+                    &mut s.layer_scratch,
+                ),
+            };
+        }
+        return total;
+    }
     let TileScratch {
         scan,
         buf,
-        frags,
         setup,
         layer_scratch,
         ..
     } = s;
-    let route = (verts.len() == 4 && layers.surfaces.clips().is_empty() && cell.alone)
-        .then_some(cell.kernel)
-        .flatten()
-        .zip(setup.small_tet())
-        .filter(|_| ctx.fused || ctx.direct);
-    if let (Some(((band, kern), tet)), CellField::Linear { gradient, .. }) =
-        (route, ctx.mesh.cell_field(cell.id, ctx.values))
-    {
-        let ids = [verts[0], verts[1], verts[2], verts[3]];
-        let points = ctx.mesh.points();
-        let lc = LayerCell::tet(
-            layers,
-            points,
-            ctx.values,
-            ids,
-            gradient,
-            &mut layer_scratch.polygons,
-        );
-        let exclude = LaneExclusion {
-            levels: lc.levels(layers.surfaces),
-            near: lc.near(),
-        };
-        if exclude.levels.len() <= 4 {
-            frags.count = 0;
-            let (view, thr, rect) = (ctx.view, ctx.thr, cell.rect);
-            let below = ctx.below_end[band];
-            let single = match exclude.levels {
-                [level] => layers
-                    .surfaces
-                    .contours()
-                    .iter()
-                    .find(|c| c.value == *level),
-                _ => None,
-            };
-            let mut total = 0;
-            match single.map(|c| (c, c.transparency)) {
-                Some((contour, Transparency::Opacity(alpha))) if ctx.fused => {
-                    let shade = CrossingShade {
-                        contour,
-                        t: 1.0 - alpha,
-                        near: lc.near(),
-                        normals: lc.normals(),
-                        gradient: lc.gradient(),
-                        lights: layers.shader.lights(),
-                    };
-                    let (b, pixels) = (band as u32, buf.pixels_mut());
-                    let counts = if view.perspective {
-                        scan_crossings::<true>(
-                            setup, &tet, rect, scan, view, kern, b, below, &shade, thr, pixels,
-                            frags,
-                        )
-                    } else {
-                        scan_crossings::<false>(
-                            setup, &tet, rect, scan, view, kern, b, below, &shade, thr, pixels,
-                            frags,
-                        )
-                    };
-                    total += counts.fragments;
-                    buf.live -= counts.terminated;
-                }
-                _ if ctx.fused => {
-                    let (b, runs) = (band as u32, buf.runs_mut());
-                    let counts = if view.perspective {
-                        scan_runs_excluding::<true>(
-                            setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
-                        )
-                    } else {
-                        scan_runs_excluding::<false>(
-                            setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
-                        )
-                    };
-                    total += counts.fragments;
-                    buf.live -= counts.terminated;
-                }
-                _ => {
-                    let cm = ctx.tf.mode();
-                    total += if view.perspective {
-                        scan_direct_excluding::<true>(
-                            setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
-                        )
-                    } else {
-                        scan_direct_excluding::<false>(
-                            setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
-                        )
-                    };
-                }
-            }
-            let polygons = &layer_scratch.polygons;
-            total += for_live(buf, frags, thr, |buf, q, p| {
-                let frag = (frags.length[q], frags.f_in[q], frags.f_out[q]);
-                let alone = Some((band, kern));
-                finish_fragment(layers, &lc, setup, scan, buf, polygons, p, frag, alone);
-            });
-            return total;
-        }
-    }
     draw_cell(
         layers,
         ctx.mesh,
@@ -396,6 +350,116 @@ fn draw_layered<M: ConvexCells + ?Sized>(
         buf,
         layer_scratch,
     )
+}
+
+/// The fused route of [`draw_layered`] for the tetrahedron `ids` (with gradient `gradient`)
+/// whose planes `s.setup` holds, in the one band `kernel`; `None` when it does not apply (some
+/// vertex behind the eye, an edge-on face, more than four levels).
+fn layered_tet<M: ConvexCells + ?Sized>(
+    ctx: &FrameContext<'_, M>,
+    s: &mut TileScratch,
+    ids: [u32; 4],
+    gradient: DVec3,
+    rect: PixelRect,
+    (band, kern): (usize, &BandKernel),
+) -> Option<u64> {
+    let layers = ctx.layers;
+    let TileScratch {
+        scan,
+        buf,
+        frags,
+        setup,
+        layer_scratch,
+        ..
+    } = s;
+    let tet = setup.small_tet()?;
+    let points = ctx.mesh.points();
+    let lc = LayerCell::tet(
+        layers,
+        points,
+        ctx.values,
+        ids,
+        gradient,
+        &mut layer_scratch.polygons,
+    );
+    let exclude = LaneExclusion {
+        levels: lc.levels(layers.surfaces),
+        near: lc.near(),
+    };
+    if exclude.levels.len() > 4 {
+        return None;
+    }
+    {
+        frags.count = 0;
+        let (view, thr) = (ctx.view, ctx.thr);
+        let below = ctx.below_end[band];
+        let single = match exclude.levels {
+            [level] => layers
+                .surfaces
+                .contours()
+                .iter()
+                .find(|c| c.value == *level),
+            _ => None,
+        };
+        let mut total = 0;
+        match single.map(|c| (c, c.transparency)) {
+            Some((contour, Transparency::Opacity(alpha))) if ctx.fused => {
+                let shade = CrossingShade {
+                    contour,
+                    t: 1.0 - alpha,
+                    near: lc.near(),
+                    normals: lc.normals(),
+                    gradient: lc.gradient(),
+                    lights: layers.shader.lights(),
+                };
+                let (b, pixels) = (band as u32, buf.pixels_mut());
+                let counts = if view.perspective {
+                    scan_crossings::<true>(
+                        setup, &tet, rect, scan, view, kern, b, below, &shade, thr, pixels, frags,
+                    )
+                } else {
+                    scan_crossings::<false>(
+                        setup, &tet, rect, scan, view, kern, b, below, &shade, thr, pixels, frags,
+                    )
+                };
+                total += counts.fragments;
+                buf.live -= counts.terminated;
+            }
+            _ if ctx.fused => {
+                let (b, runs) = (band as u32, buf.runs_mut());
+                let counts = if view.perspective {
+                    scan_runs_excluding::<true>(
+                        setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
+                    )
+                } else {
+                    scan_runs_excluding::<false>(
+                        setup, &tet, rect, scan, kern, b, below, runs, exclude, frags,
+                    )
+                };
+                total += counts.fragments;
+                buf.live -= counts.terminated;
+            }
+            _ => {
+                let cm = ctx.tf.mode();
+                total += if view.perspective {
+                    scan_direct_excluding::<true>(
+                        setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
+                    )
+                } else {
+                    scan_direct_excluding::<false>(
+                        setup, &tet, rect, scan, kern, below, cm, buf, thr, exclude, frags,
+                    )
+                };
+            }
+        }
+        let polygons = &layer_scratch.polygons;
+        total += for_live(buf, frags, thr, |buf, q, p| {
+            let frag = (frags.length[q], frags.f_in[q], frags.f_out[q]);
+            let alone = Some((band, kern));
+            finish_fragment(layers, &lc, setup, scan, buf, polygons, p, frag, alone);
+        });
+        Some(total)
+    }
 }
 
 /// The fast mode's tent, for a cell whose values stay inside one band and that is small on
