@@ -1,4 +1,4 @@
-//! The fused kernel of the common case: a tetrahedron or a lattice box ([`crate::rays`])
+//! The fused kernel of the common case: a tetrahedron or a lattice box (the renderer's `rays`)
 //! seen from outside whose value range meets one grey band only (and stays below its upper
 //! end), composited front to back with constant colours.
 //!
