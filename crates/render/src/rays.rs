@@ -40,10 +40,8 @@ pub(crate) trait LaneCell {
     type Row: Copy;
     /// The cell's row spans on lanes.
     type Hull: RowSpans;
-    /// Entry planes (`w` in perspective, `t` in orthographic), at most three.
-    fn front(&self) -> &[Affine];
-    /// Exit planes, at most three.
-    fn back(&self) -> &[Affine];
+    /// Entry and exit planes (`w` in perspective, `t` in orthographic), at most three each.
+    fn planes(&self) -> (&[Affine], &[Affine]);
     /// The constants of row `jf`.
     fn row<const PERSPECTIVE: bool>(&self, jf: f64) -> Self::Row;
     /// `f` at the entry and exit of the lanes' rays, pixel columns `x`, ray parameters
@@ -67,13 +65,8 @@ impl LaneCell for SmallTet<'_> {
     type Hull = TetHull;
 
     #[inline(always)]
-    fn front(&self) -> &[Affine] {
-        self.front
-    }
-
-    #[inline(always)]
-    fn back(&self) -> &[Affine] {
-        self.back
+    fn planes(&self) -> (&[Affine], &[Affine]) {
+        (self.front, self.back)
     }
 
     #[inline(always)]
@@ -188,13 +181,8 @@ impl LaneCell for SmallBox<'_> {
     type Hull = BoxHull;
 
     #[inline(always)]
-    fn front(&self) -> &[Affine] {
-        self.front
-    }
-
-    #[inline(always)]
-    fn back(&self) -> &[Affine] {
-        self.back
+    fn planes(&self) -> (&[Affine], &[Affine]) {
+        (self.front, self.back)
     }
 
     #[inline(always)]

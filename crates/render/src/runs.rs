@@ -24,7 +24,9 @@ use crate::integrate::{expm1_nonpositive_lanes, Segment};
 use crate::transfer::ColorMode;
 use wide::f64x4 as V;
 
-use crate::raster::{ceil_i64, floor_i64, CellSetup, Fragments, PixelRect, SmallTet, TileScan};
+use crate::raster::{
+    ceil_i64, floor_i64, Affine, CellSetup, Fragments, PixelRect, SmallTet, TileScan,
+};
 use crate::rays::{LaneCell, RowSpans};
 
 /// Pixels per group.
@@ -85,18 +87,18 @@ pub(crate) fn for_lane_groups<const PERSPECTIVE: bool, C: LaneCell>(
         };
         let jf = f64::from(j);
         // Planes padded with the identities of min / max, as in raster::row_small.
-        let mut fr = [V::splat(front_pad); 3];
-        let mut fd = [V::ZERO; 3];
-        for (q, a) in cell.front().iter().enumerate() {
-            fr[q] = V::splat(a.row(jf));
-            fd[q] = V::splat(a.di);
-        }
-        let mut br = [V::splat(back_pad); 3];
-        let mut bd = [V::ZERO; 3];
-        for (q, a) in cell.back().iter().enumerate() {
-            br[q] = V::splat(a.row(jf));
-            bd[q] = V::splat(a.di);
-        }
+        let padded = |planes: &[Affine], pad: f64| {
+            let mut row = [V::splat(pad); 3];
+            let mut di = [V::ZERO; 3];
+            for (q, a) in planes.iter().enumerate() {
+                row[q] = V::splat(a.row(jf));
+                di[q] = V::splat(a.di);
+            }
+            (row, di)
+        };
+        let (front, back) = cell.planes();
+        let (fr, fd) = padded(front, front_pad);
+        let (br, bd) = padded(back, back_pad);
         let field_row = cell.row::<PERSPECTIVE>(jf);
         let (x0f, x1f) = (V::splat(f64::from(x0)), V::splat(f64::from(x1)));
         let row_start = (j - tile.y0) as usize * tw;

@@ -59,17 +59,7 @@ fn transfer(layout: u8, mode: ColorMode) -> TransferFunction {
 
 /// Renders one case both ways and compares the bits (the property below, and the shrunk
 /// cases it found, as named tests).
-#[allow(clippy::too_many_arguments)]
-fn fused_equals_general(
-    seed: u64,
-    layout: u8,
-    mixture: bool,
-    ortho: bool,
-    inside: bool,
-    termination: f64,
-    on_breaks: bool,
-    contours: u8,
-) -> Result<(), String> {
+fn fused_equals_general(seed: u64, on_breaks: bool, case: &Case) -> Result<(), String> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let points: Vec<DVec3> = (0..300)
         .map(|_| {
@@ -82,15 +72,7 @@ fn fused_equals_general(
         .collect();
     let mesh = tetcloud_delaunay::triangulate(points).unwrap().mesh;
     let values = field(&mesh.points, on_breaks);
-    let case = Case {
-        layout,
-        mixture,
-        ortho,
-        inside,
-        termination,
-        contours,
-    };
-    compare(&mesh, &values, &case, &mut rng, |view| {
+    compare(&mesh, &values, case, &mut rng, |view| {
         PowerSort::new(&mesh)
             .unwrap()
             .order(view, SortDirection::FrontToBack)
@@ -119,17 +101,7 @@ fn field(points: &[DVec3], on_breaks: bool) -> Vec<f64> {
 /// The same as [`fused_equals_general`] on a rectilinear lattice of boxes (trilinear field)
 /// with random, uneven spacing along each axis, some axes running backwards, in the lattice's
 /// own order.
-#[allow(clippy::too_many_arguments)]
-fn fused_equals_general_lattice(
-    seed: u64,
-    layout: u8,
-    mixture: bool,
-    ortho: bool,
-    inside: bool,
-    termination: f64,
-    on_breaks: bool,
-    contours: u8,
-) -> Result<(), String> {
+fn fused_equals_general_lattice(seed: u64, on_breaks: bool, case: &Case) -> Result<(), String> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let axes: [Vec<f64>; 3] = std::array::from_fn(|_| {
         let n = rng.gen_range(3..9);
@@ -147,16 +119,8 @@ fn fused_equals_general_lattice(
     // layer at a pixel (the fused route agreeing with the same tetrahedra drawn as a
     // tetrahedral mesh); that case is open (README, "Correctness"), so contours get generic
     // values here.
-    let values = field(mesh.points(), on_breaks && contours == 0);
-    let case = Case {
-        layout,
-        mixture,
-        ortho,
-        inside,
-        termination,
-        contours,
-    };
-    compare(&mesh, &values, &case, &mut rng, |view| {
+    let values = field(mesh.points(), on_breaks && case.contours == 0);
+    compare(&mesh, &values, case, &mut rng, |view| {
         lattice_order(
             mesh.lattice_cells().unwrap(),
             view,
@@ -167,6 +131,7 @@ fn fused_equals_general_lattice(
 }
 
 /// What a property case draws besides the mesh.
+#[derive(Clone, Copy, Debug)]
 struct Case {
     layout: u8,
     mixture: bool,
@@ -175,6 +140,22 @@ struct Case {
     termination: f64,
     /// 0: none; 1: one translucent contour; 2: one glass contour; 3: two contours.
     contours: u8,
+}
+
+prop_compose! {
+    /// Every [`Case`]: one band or two (contiguous or with a gap), constant colours or the
+    /// mixture option, perspective or orthographic, the eye inside or outside, three
+    /// termination thresholds, no contours or one of three kinds.
+    fn any_case()(
+        layout in 0u8..3,
+        mixture in any::<bool>(),
+        ortho in any::<bool>(),
+        inside in any::<bool>(),
+        termination in prop_oneof![Just(0.0), Just(1e-4), Just(0.3)],
+        contours in 0u8..4,
+    ) -> Case {
+        Case { layout, mixture, ortho, inside, termination, contours }
+    }
 }
 
 /// The contour surfaces of [`Case::contours`], at values inside the first band.
@@ -318,16 +299,10 @@ proptest! {
     #[test]
     fn fused_kernel_matches_general_path(
         seed in any::<u64>(),
-        layout in 0u8..3,
-        mixture in any::<bool>(),
-        ortho in any::<bool>(),
-        inside in any::<bool>(),
-        termination in prop_oneof![Just(0.0), Just(1e-4), Just(0.3)],
         on_breaks in any::<bool>(),
-        contours in 0u8..4,
+        case in any_case(),
     ) {
-        fused_equals_general(seed, layout, mixture, ortho, inside, termination, on_breaks, contours)
-            .map_err(TestCaseError::fail)?;
+        fused_equals_general(seed, on_breaks, &case).map_err(TestCaseError::fail)?;
     }
 
     /// The same on lattices of boxes: the box lane kernels ([`crate::rays::SmallBox`]) give
@@ -336,18 +311,10 @@ proptest! {
     #[test]
     fn fused_box_kernel_matches_general_path(
         seed in any::<u64>(),
-        layout in 0u8..3,
-        mixture in any::<bool>(),
-        ortho in any::<bool>(),
-        inside in any::<bool>(),
-        termination in prop_oneof![Just(0.0), Just(1e-4), Just(0.3)],
         on_breaks in any::<bool>(),
-        contours in 0u8..4,
+        case in any_case(),
     ) {
-        fused_equals_general_lattice(
-            seed, layout, mixture, ortho, inside, termination, on_breaks, contours,
-        )
-        .map_err(TestCaseError::fail)?;
+        fused_equals_general_lattice(seed, on_breaks, &case).map_err(TestCaseError::fail)?;
     }
 }
 
@@ -360,6 +327,14 @@ fn two_bands_mixture_piece_touching_the_break() {
         (11_001_119_887_353_482_356, false, true),
         (2_473_795_752_540_114_040, true, false),
     ] {
-        fused_equals_general(seed, 1, true, ortho, inside, 0.0, true, 0).unwrap();
+        let case = Case {
+            layout: 1,
+            mixture: true,
+            ortho,
+            inside,
+            termination: 0.0,
+            contours: 0,
+        };
+        fused_equals_general(seed, true, &case).unwrap();
     }
 }
