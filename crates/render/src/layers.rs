@@ -16,6 +16,9 @@
 //!    change of side — the surface is watertight, with no pinholes along cell faces or
 //!    edges and no double layers, even where whole faces lie exactly on the isovalue (integer
 //!    lattice data).
+//!    A cell is sliced only at its own levels, those in `(lo, hi]` of its vertex values: a cell
+//!    whose corners are all at or above a level lies above it everywhere, even where `f`
+//!    from its own field rounds to just below the level on a face that lies on it.
 //! 3. **Slicing** at band breaks and contour values together ([`for_each_slice`]): cloud
 //!    pieces are integrated as everywhere else, each crossing adds a shaded layer
 //!    ([`Shader::layer`]) at the exact point where `f = c` on the ray.
@@ -157,16 +160,19 @@ pub(crate) fn draw_cell<M: ConvexCells + ?Sized>(
             return total;
         }
     }
-    // A clipped cell without contours (or one that cannot be split): its own field.
-    let ClipFate::Cut(cut) = clip_fate(ctx.surfaces, verts.iter().map(|&v| points[v as usize]))
-    else {
-        return 0; // whole cells do not come here; discarded ones draw nothing
+    // A clipped box without contours: its own field. (Drawable meshes hold tetrahedra or
+    // lattice boxes, and boxes holding contours were split above; a cell that could not be
+    // split would find its crossings from `f` at the ray's ends.)
+    let cut = match clip_fate(ctx.surfaces, verts.iter().map(|&v| points[v as usize])) {
+        ClipFate::Discarded => return 0,
+        ClipFate::Whole => 0,
+        ClipFate::Cut(c) => c,
     };
     if setup.prepare(mesh, values, cell, ctx.view).is_err() {
         return 0;
     }
     add_clips(ctx, setup, cut);
-    let cell = LayerCell::without_contours(setup);
+    let cell = LayerCell::own_field(ctx.surfaces, setup, lo, hi);
     scan_layers(ctx, &cell, setup, rect, scan, buf, &[])
 }
 
@@ -282,15 +288,18 @@ pub(crate) struct Polygon {
 }
 
 impl LayerCell {
-    fn without_contours(setup: &CellSetup) -> Self {
+    /// A cell drawn with its own field (not split into tetrahedra) whose vertex values span
+    /// `[lo, hi]`.
+    fn own_field(surfaces: &Surfaces, setup: &CellSetup, lo: f64, hi: f64) -> Self {
         let gradient = match setup.general_field() {
             Some(CellField::Linear { gradient, .. }) => *gradient,
             _ => DVec3::ZERO,
         };
+        let (first_level, last_level) = level_span(surfaces, lo, hi);
         Self {
             face_fields: [None; 4],
-            first_level: 0,
-            last_level: 0,
+            first_level,
+            last_level,
             near: f64::INFINITY,
             normals: None,
             gradient,
@@ -313,9 +322,7 @@ impl LayerCell {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
                 (a.min(x), b.max(x))
             });
-        let levels = ctx.surfaces.levels();
-        let first_level = levels.partition_point(|&c| c <= lo);
-        let last_level = levels.partition_point(|&c| c <= hi);
+        let (first_level, last_level) = level_span(ctx.surfaces, lo, hi);
         polygons.clear();
         let mut face_fields = [None; 4];
         // Rounding of f = value + g·(x − origin) along rays from the eye, and each field's
@@ -453,6 +460,17 @@ impl LayerCell {
             n
         }
     }
+}
+
+/// The levels a cell whose vertex values span `[lo, hi]` can cross: `levels[first..last]`,
+/// those in `(lo, hi]` (a value equal to a level counts as above it, so a cell whose values
+/// are all at or above a level lies above it everywhere, whatever `f` rounds to inside).
+fn level_span(surfaces: &Surfaces, lo: f64, hi: f64) -> (usize, usize) {
+    let levels = surfaces.levels();
+    (
+        levels.partition_point(|&c| c <= lo),
+        levels.partition_point(|&c| c <= hi),
+    )
 }
 
 /// `a` normalized, else `b` normalized, else `c` (which is a unit vector).
@@ -821,9 +839,11 @@ fn composite_slices(
             acc = acc.then(seg);
         }
     };
+    // Only the cell's own levels: `f` rounded along the ray may dip below a level that every
+    // vertex is at or above (a face lying on the isovalue), which is no crossing.
     for_each_slice(
         tf,
-        ctx.surfaces.levels(),
+        cell.levels(ctx.surfaces),
         length,
         f_in,
         f_out,
@@ -865,6 +885,7 @@ fn composite_slices(
                 ),
             },
             Slice::Crossing { contour, at } => {
+                let contour = cell.first_level + contour;
                 let x = point(at, contours[contour].value);
                 put(buf, cell.layer(ctx, polygons, contour, x, to_eye));
             }

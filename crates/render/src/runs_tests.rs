@@ -114,12 +114,7 @@ fn fused_equals_general_lattice(seed: u64, on_breaks: bool, case: &Case) -> Resu
         c
     });
     let mesh = CellMesh::lattice(axes).map_err(|e| e.to_string())?;
-    // With contours, values on the breaks' grid put lattice vertices exactly on the isovalue:
-    // there the general path's split boxes and the fused route were seen to disagree by one
-    // layer at a pixel (the fused route agreeing with the same tetrahedra drawn as a
-    // tetrahedral mesh); that case is open (README, "Correctness"), so contours get generic
-    // values here.
-    let values = field(mesh.points(), on_breaks && case.contours == 0);
+    let values = field(mesh.points(), on_breaks);
     compare(&mesh, &values, case, &mut rng, |view| {
         lattice_order(
             mesh.lattice_cells().unwrap(),
@@ -336,5 +331,25 @@ fn two_bands_mixture_piece_touching_the_break() {
             contours: 0,
         };
         fused_equals_general(seed, true, &case).unwrap();
+    }
+}
+
+/// Found by a sweep of lattice cases with vertex values on the isovalue: a split box's
+/// tetrahedron whose corners all lie at or above the level (one face on it) saw `f` from its
+/// own field round to just below the level at that face and drew a second layer there (the
+/// general path; the fused route, and the same tetrahedra as a tet mesh, drew one). Cells
+/// now slice at their own levels only: translucent (seed 29) and glass (seed 16).
+#[test]
+fn split_box_face_on_the_isovalue_is_one_layer() {
+    for (seed, ortho, contours) in [(29, false, 1), (16, true, 2), (17, false, 3)] {
+        let case = Case {
+            layout: 0,
+            mixture: false,
+            ortho,
+            inside: false,
+            termination: 0.0,
+            contours,
+        };
+        fused_equals_general_lattice(seed, true, &case).unwrap();
     }
 }
