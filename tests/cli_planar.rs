@@ -143,6 +143,21 @@ fn planar_refuses_volumes_and_bad_outputs_without_leaving_files() {
         1,
     );
     assert!(err.contains("spans a volume"), "{err}");
+    // The map reads the scene's legend label too, and checks it.
+    let scene = dir.path().join("blank.toml");
+    std::fs::write(&scene, "[cloud]\nlabel = \"\"\n").unwrap();
+    let err = run_fails(
+        tetcloud()
+            .arg("planar")
+            .arg(data("thermal-probes/probes_shallowest_xy.csv"))
+            .arg("--scene")
+            .arg(&scene)
+            .arg("-o")
+            .arg(&png),
+        1,
+    );
+    assert!(err.contains("cloud.label must not be blank"), "{err}");
+    std::fs::remove_file(&scene).unwrap();
     assert!(
         files_in(dir.path()).is_empty(),
         "{:?}",

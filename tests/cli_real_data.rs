@@ -226,6 +226,48 @@ fn legend_and_axes_read_back() {
     assert_eq!(corner[3], 0.0);
 }
 
+/// `[cloud] label` titles the legend instead of the value column's name, and reads back as
+/// written; a blank one is refused with the key's name before anything is drawn.
+#[test]
+fn scene_label_titles_the_legend() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("label.toml");
+    std::fs::write(&scene, "[cloud]\nlabel = \"Potential energy\"\n").unwrap();
+    let scene_arg = scene.to_str().unwrap();
+    let (png, _, _) = render(
+        dir.path(),
+        "label",
+        &data("torus.csv"),
+        &["--scene", scene_arg],
+    );
+    if ocr_support::available("scene_label_titles_the_legend") {
+        let img = image::open(&png).unwrap().to_rgba8();
+        ocr_support::keep(&img, "cli_scene_label");
+        let (w, h) = img.dimensions();
+        let strip = image::imageops::crop_imm(&img, w * 3 / 5, 0, w - w * 3 / 5, h).to_image();
+        let any = ocr_support::read(&strip, 4, 11, ocr_support::Alphabet::Any);
+        let words = ocr_support::words(&any);
+        for want in ["potential", "energy"] {
+            assert!(
+                words.iter().any(|w| w.to_lowercase() == want),
+                "{want} not read: {words:?}"
+            );
+        }
+    }
+    std::fs::write(&scene, "[cloud]\nlabel = \" \"\n").unwrap();
+    let out = dir.path().join("blank.png");
+    let err = common::run_fails(
+        tetcloud()
+            .arg("render")
+            .arg(data("torus.csv"))
+            .args(["--scene", scene_arg, "-o"])
+            .arg(&out),
+        1,
+    );
+    assert!(err.contains("cloud.label must not be blank"), "{err}");
+    assert!(!out.exists());
+}
+
 /// `--orbit N`: N numbered PNGs beside `-o` and a looping GIF of N frames; the first frame
 /// is the single render's picture.
 #[test]

@@ -267,6 +267,8 @@ struct Styling {
     isolines: Vec<IsolineStyle>,
     background: [f64; 3],
     size: Option<(u32, u32)>,
+    /// `[cloud] label`, if given.
+    label: Option<String>,
 }
 
 fn styling(
@@ -340,6 +342,7 @@ fn styling(
         .as_ref()
         .and_then(|c| (c.width.is_some() || c.height.is_some()).then(|| scene_file.image_size()));
     Ok(Styling {
+        label: resolved.label,
         colors,
         isolines,
         background,
@@ -462,7 +465,11 @@ fn draw(
         &mut image,
         &map_camera(&view)?,
         &Annotations::new()
-            .with_legend(legend(&cloud.value_name, &styling, range))
+            .with_legend(legend(
+                styling.label.as_deref().unwrap_or(&cloud.value_name),
+                &styling,
+                range,
+            ))
             .with_axes(
                 Axes::from_data(
                     DVec3::new(lo[0], lo[1], 0.0) / scale,

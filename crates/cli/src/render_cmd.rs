@@ -323,7 +323,7 @@ fn run_in_pool(
             (a.min(v), b.max(v))
         });
     let describe = Describe {
-        title: prepared.value_name(),
+        title: scene.label.as_deref().unwrap_or(prepared.value_name()),
         transfer: &scene.transfer,
         map: &map,
         values: [lo, hi],

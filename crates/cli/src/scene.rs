@@ -34,6 +34,9 @@
 //!   colour and density are linear in `log10` of the value.
 //! * Without bands, the transfer function is [`crate::defaults::default_transfer`] of the
 //!   mapped values.
+//! * `[cloud] label` is the legend's title (default: the value column's name, or `DTFE
+//!   density`): one line, not blank, at most [`MAX_LABEL_CHARS`] characters. The Python
+//!   package, which draws no annotations, checks it and draws nothing with it.
 
 use std::path::Path;
 
@@ -48,6 +51,9 @@ use crate::mapping::{MapName, ValueMap};
 
 /// The largest `samples` (per axis): 16² = 256 rays per pixel.
 pub const MAX_SAMPLES: u32 = 16;
+
+/// The longest `[cloud] label` (characters); the legend cuts a long title to its width.
+pub const MAX_LABEL_CHARS: usize = 200;
 
 /// Image width when the scene gives none.
 pub const DEFAULT_WIDTH: u32 = 512;
@@ -110,6 +116,8 @@ pub struct CloudSection {
     pub mode: Option<ModeName>,
     /// `"linear"`, `"log"` or `"symlog"`.
     pub map: Option<MapName>,
+    /// The value's name on the legend (default: the value column's name).
+    pub label: Option<String>,
     /// `[[cloud.band]]`.
     pub band: Option<Vec<BandSection>>,
 }
@@ -323,6 +331,8 @@ pub struct Scene {
     pub clips: Vec<ClipSpec>,
     /// Sub-pixel samples per axis (1 to [`MAX_SAMPLES`]).
     pub samples: u32,
+    /// `[cloud] label`: the legend's title instead of the value column's name.
+    pub label: Option<String>,
     /// Things that are valid but probably not what was meant (e.g. a contour value outside
     /// the data's range), one sentence each, for the caller to print.
     pub warnings: Vec<String>,
@@ -434,6 +444,7 @@ impl SceneFile {
         self.resolve_background()?;
         self.resolve_surfaces()?;
         self.samples()?;
+        self.label()?;
         self.checked_image_size()?;
         Ok(())
     }
@@ -469,6 +480,7 @@ impl SceneFile {
         let background = self.resolve_background()?;
         let (contours, lights, clips) = self.resolve_surfaces()?;
         let samples = self.samples()?;
+        let label = self.label()?.map(str::to_owned);
         let mut warnings = Vec::new();
         let (min, max) = data
             .values
@@ -492,8 +504,31 @@ impl SceneFile {
             lights,
             clips,
             samples,
+            label,
             warnings,
         })
+    }
+
+    /// `[cloud] label`, checked: not blank, no control characters, at most
+    /// [`MAX_LABEL_CHARS`] characters.
+    ///
+    /// # Errors
+    /// A blank label, a control character (named by its position) or a label too long.
+    pub fn label(&self) -> anyhow::Result<Option<&str>> {
+        let Some(label) = self.cloud.as_ref().and_then(|c| c.label.as_deref()) else {
+            return Ok(None);
+        };
+        if label.trim().is_empty() {
+            bail!("cloud.label must not be blank");
+        }
+        if let Some((k, c)) = label.chars().enumerate().find(|(_, c)| c.is_control()) {
+            bail!("cloud.label has a control character {c:?} at character {k}: the legend draws one line");
+        }
+        let n = label.chars().count();
+        if n > MAX_LABEL_CHARS {
+            bail!("cloud.label has {n} characters, at most {MAX_LABEL_CHARS}");
+        }
+        Ok(Some(label))
     }
 
     /// Contours, lights and clip planes, checked.

@@ -232,6 +232,11 @@ fn check_finds_data_independent_mistakes_without_the_data() {
             "camera.width, camera.height: expected 1 to 65536 pixels each, found 0x0",
         ),
         ("[camera]\nwidth = 100\nheight = 70000\n", "found 100x70000"),
+        ("[cloud]\nlabel = \"  \"\n", "cloud.label must not be blank"),
+        (
+            "[cloud]\nlabel = \"two\\nlines\"\n",
+            "cloud.label has a control character '\\n' at character 3",
+        ),
     ] {
         let e = format!("{:#}", parse(text).unwrap().check().unwrap_err());
         assert!(e.contains(want), "{text}: {e}");
@@ -410,4 +415,30 @@ fn a_log_map_maps_bands_and_the_default_ramp() {
         .unwrap();
     assert!(s.transfer.band_index(4.0).is_some(), "log10(1e4) is shown");
     assert!(s.transfer.band_index(1e4).is_none());
+}
+
+#[test]
+fn label_names_the_legend_and_is_checked() {
+    let scene = resolve(
+        "[cloud]\nlabel = \"Electrostatic potential (kT/e)\"\n",
+        &[0.0, 1.0],
+    )
+    .unwrap();
+    assert_eq!(
+        scene.label.as_deref(),
+        Some("Electrostatic potential (kT/e)")
+    );
+    assert_eq!(resolve("", &[0.0, 1.0]).unwrap().label, None);
+    let long = "x".repeat(MAX_LABEL_CHARS + 1);
+    let e = error(&format!("[cloud]\nlabel = \"{long}\"\n"));
+    assert!(
+        e.contains(&format!(
+            "cloud.label has {} characters, at most {MAX_LABEL_CHARS}",
+            MAX_LABEL_CHARS + 1
+        )),
+        "{e}"
+    );
+    // Not a string: the TOML error names the key.
+    let e = format!("{:#}", parse("[cloud]\nlabel = 3\n").unwrap_err());
+    assert!(e.contains("label"), "{e}");
 }
