@@ -1,5 +1,8 @@
 //! The colour legend: a vertical bar at the right edge, vertically centred, with the value
-//! column's name above it, value ticks on its right and contour marks on its left.
+//! column's name above it, value ticks on its right and contour marks on its left. A long
+//! name goes on two lines of at most a quarter of the image's width (broken evenly at a space,
+//! the second cut if it must), so that the panel, which the default framing keeps free, does
+//! not push the data aside.
 //!
 //! The bar shows each band twice, side by side: the left half in the band's colour at full
 //! strength (so the hue is readable where the band is faint), the right half in that colour at
@@ -286,7 +289,8 @@ pub(crate) struct Layout {
     ticks: Vec<(f64, Placed)>,
     /// Contours with their rows and labels (`None`: no room for the label).
     contours: Vec<(LegendContour, f64, Option<Placed>)>,
-    title: Option<Placed>,
+    /// The title's lines, top first (none when there is no title).
+    title: Vec<Placed>,
     tick: f64,
     /// The panel behind it all.
     panel: Rect,
@@ -334,7 +338,7 @@ pub(crate) fn draw(cx: &mut Ctx<'_>, legend: &Legend, layout: &Layout) {
             cx.put_label(&p.text, p.x, p.y, LabelKind::ContourValue, &style);
         }
     }
-    if let Some(p) = &layout.title {
+    for p in &layout.title {
         let style = m.text_style(label_color(), p.text.px());
         cx.put_label(&p.text, p.x, p.y, LabelKind::LegendTitle, &style);
     }
@@ -374,13 +378,18 @@ pub(crate) fn layout(cx: &Ctx<'_>, legend: &Legend) -> Option<Layout> {
     }
     let bar_x1 = (w - margin - label_w - gap - tick).round();
     let bar_x0 = bar_x1 - bar_w;
-    // A long title (a file's `content` line) is cut: the legend's panel, which the default
-    // framing keeps free, would otherwise push the data aside.
-    let title = fit_title(&legend.title, title_px, 0.32 * w);
-    let title_h = if title.width() > 0.0 {
-        title.height().max(line * 0.75) + title_gap
-    } else {
+    // A long title (a file's `content` line) goes on two lines, cut if it must: the legend's
+    // panel, which the default framing keeps free, would otherwise push the data aside.
+    let lines = title_lines(&legend.title, title_px, TITLE_LINE * w, TITLE_CUT * w);
+    let line_h = lines
+        .iter()
+        .map(|t| t.height().max(line * 0.75))
+        .fold(0.0, f64::max);
+    let line_step = (line_h + m.u(3.0)).round();
+    let title_h = if lines.is_empty() {
         0.0
+    } else {
+        line_h + line_step * (lines.len() - 1) as f64 + title_gap
     };
     let bar_y0 = ((h - title_h - bar_h) / 2.0).round() + title_h;
     let rect = Rect {
@@ -402,17 +411,24 @@ pub(crate) fn layout(cx: &Ctx<'_>, legend: &Legend) -> Option<Layout> {
             area = area.union(&p.rect());
         }
     }
-    let title = (title.width() > 0.0).then(|| {
-        // Left-aligned with the bar, moved left as far as a long title needs.
-        let x = bar_x0.min(w - margin - title.width()).max(1.0);
-        let p = Placed {
-            x,
-            y: bar_y0 - title_gap - title.height(),
-            text: title,
-        };
-        area = area.union(&p.rect());
-        p
-    });
+    // Left-aligned with the bar (all lines at one x), moved left as far as the widest line
+    // needs.
+    let widest = lines.iter().map(Text::width).fold(0.0, f64::max);
+    let x = bar_x0.min(w - margin - widest).max(1.0);
+    let top = bar_y0 - title_h;
+    let title: Vec<Placed> = lines
+        .into_iter()
+        .enumerate()
+        .map(|(k, text)| {
+            let p = Placed {
+                x,
+                y: top + line_step * k as f64,
+                text,
+            };
+            area = area.union(&p.rect());
+            p
+        })
+        .collect();
     Some(Layout {
         bar,
         ticks: placed,
@@ -497,6 +513,7 @@ fn place_contours(
 }
 
 /// The title, cut with an ellipsis to at most `max_w` pixels.
+/// `title` cut to `max_w` with an ellipsis (empty when not even one character fits).
 fn fit_title(title: &str, px: f32, max_w: f64) -> Text {
     let title = title.trim();
     let t = Text::new(title, px);
@@ -512,6 +529,63 @@ fn fit_title(title: &str, px: f32, max_w: f64) -> Text {
         }
     }
     Text::new("", px)
+}
+
+/// The widest line of a legend title that breaks onto two, as a share of the image's width.
+const TITLE_LINE: f64 = 0.25;
+/// The widest one-line title that cannot be broken (one long word), as a share of the width.
+const TITLE_CUT: f64 = 0.32;
+
+/// The title's lines: one if it fits in `line_w`; else two broken at a space, at the most even
+/// break if both then fit, else with the first as full as fits and the second cut to `line_w`;
+/// a title whose first word alone does not fit stays one line, cut to `cut_w`. Empty for a
+/// blank title.
+fn title_lines(title: &str, px: f32, line_w: f64, cut_w: f64) -> Vec<Text> {
+    let title = title.trim();
+    if title.is_empty() {
+        return Vec::new();
+    }
+    let one = Text::new(title, px);
+    if one.width() <= line_w {
+        return vec![one];
+    }
+    let words: Vec<&str> = title.split_whitespace().collect();
+    // Where the whole title fits on two lines, the most even break.
+    let even = (1..words.len())
+        .map(|n| {
+            let (a, b) = (
+                Text::new(&words[..n].join(" "), px),
+                Text::new(&words[n..].join(" "), px),
+            );
+            (a.width().max(b.width()), a, b)
+        })
+        .filter(|(widest, _, _)| *widest <= line_w)
+        .min_by(|x, y| x.0.total_cmp(&y.0));
+    if let Some((_, a, b)) = even {
+        return vec![a, b];
+    }
+    let first = (1..words.len())
+        .rev()
+        .map(|n| (n, Text::new(&words[..n].join(" "), px)))
+        .find(|(_, t)| t.width() <= line_w);
+    match first {
+        Some((n, head)) => {
+            let tail = fit_title(&words[n..].join(" "), px, line_w);
+            if tail.width() > 0.0 {
+                vec![head, tail]
+            } else {
+                vec![head]
+            }
+        }
+        None => {
+            let cut = fit_title(title, px, cut_w);
+            if cut.width() > 0.0 {
+                vec![cut]
+            } else {
+                Vec::new()
+            }
+        }
+    }
 }
 
 /// The bar: colour at full strength on the left half, at its opacity over a checkerboard on
@@ -586,6 +660,52 @@ fn draw_contour_mark(cx: &mut Ctx<'_>, lb: &LegendBar, c: &LegendContour, y: f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Lines as strings, with the width each may take.
+    fn lines(title: &str, line_w: f64, cut_w: f64) -> Vec<String> {
+        let out = title_lines(title, 13.0, line_w, cut_w);
+        for t in &out {
+            assert!(t.width() <= line_w.max(cut_w), "{title}: {}", t.as_str());
+        }
+        out.iter().map(|t| t.as_str().to_owned()).collect()
+    }
+
+    #[test]
+    fn long_titles_break_onto_two_lines() {
+        let w = |s: &str| Text::new(s, 13.0).width();
+        // Fits: one line, untouched (trimmed).
+        assert_eq!(lines("  scalars ", 100.0, 150.0), ["scalars"]);
+        assert!(lines("   ", 100.0, 150.0).is_empty());
+        // Two lines at the most even break when both fit.
+        let line = w("ironProt (hipip)").max(w("electron density")) + 1.0;
+        assert_eq!(
+            lines("ironProt (hipip) electron density", line, 2.0 * line),
+            ["ironProt (hipip)", "electron density"]
+        );
+        let line = w("C60 buckyball (32^3") + 1.0;
+        assert_eq!(
+            lines("C60 buckyball (32^3 uint8)", line, 2.0 * line),
+            ["C60 buckyball", "(32^3 uint8)"]
+        );
+        // The second line cut with an ellipsis when the rest does not fit.
+        let line = w("neghip: negative potential") + 1.0;
+        let two = lines(
+            "neghip: negative potential of high-potential iron protein",
+            line,
+            2.0 * line,
+        );
+        assert_eq!(two[0], "neghip: negative potential");
+        assert!(
+            two[1].starts_with("of high") && two[1].ends_with('…'),
+            "{two:?}"
+        );
+        // One word too long for a line: one line, cut to the wider limit.
+        let word = "temperature_ITS90_C";
+        let cut = lines(word, w("temperature") + 1.0, w("temperature_IT") + 1.0);
+        assert_eq!(cut.len(), 1);
+        assert!(word.starts_with(cut[0].trim_end_matches('…')), "{cut:?}");
+        assert!(cut[0].ends_with('…'), "{cut:?}");
+    }
 
     #[test]
     fn ranges_and_sanitising() {
