@@ -106,6 +106,10 @@ fn fused_equals_general_lattice(seed: u64, on_breaks: bool, case: &Case) -> Resu
     let axes: [Vec<f64>; 3] = std::array::from_fn(|_| {
         let n = rng.gen_range(3..9);
         let mut c: Vec<f64> = (0..n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        // Ends near ±1, so that an eye inside (at 0.3 from the centre) is inside the lattice
+        // and sees cells (a soak found random spans that left it outside, looking away).
+        c.push(rng.gen_range(-1.0..-0.8));
+        c.push(rng.gen_range(0.8..1.0));
         c.sort_by(f64::total_cmp);
         c.dedup();
         if rng.gen_bool(0.3) {
