@@ -52,6 +52,18 @@ fn planar_maps_the_shipped_planar_file() {
     }
 }
 
+/// `tetcloud planar` on the shipped planar probes with scene `scene`, writing `png`.
+fn planar_probes_with(scene: &std::path::Path, png: &std::path::Path) -> std::process::Command {
+    let mut cmd = tetcloud();
+    cmd.arg("planar")
+        .arg(data("thermal-probes/probes_shallowest_xy.csv"))
+        .arg("--scene")
+        .arg(scene)
+        .arg("-o")
+        .arg(png);
+    cmd
+}
+
 #[test]
 fn planar_takes_scene_bands_contours_and_size() {
     let dir = tempfile::tempdir().unwrap();
@@ -62,15 +74,7 @@ fn planar_takes_scene_bands_contours_and_size() {
     )
     .unwrap();
     let png = dir.path().join("banded.png");
-    run_ok(
-        tetcloud()
-            .arg("planar")
-            .arg(data("thermal-probes/probes_shallowest_xy.csv"))
-            .arg("--scene")
-            .arg(&scene)
-            .arg("-o")
-            .arg(&png),
-    );
+    run_ok(&mut planar_probes_with(&scene, &png));
     let image = image::open(&png).unwrap().to_rgb8();
     assert_eq!(image.dimensions(), (400, 300));
     // The band is pure red, the background pure green (outside the band and the hull).
@@ -146,16 +150,7 @@ fn planar_refuses_volumes_and_bad_outputs_without_leaving_files() {
     // The map reads the scene's legend label too, and checks it.
     let scene = dir.path().join("blank.toml");
     std::fs::write(&scene, "[cloud]\nlabel = \"\"\n").unwrap();
-    let err = run_fails(
-        tetcloud()
-            .arg("planar")
-            .arg(data("thermal-probes/probes_shallowest_xy.csv"))
-            .arg("--scene")
-            .arg(&scene)
-            .arg("-o")
-            .arg(&png),
-        1,
-    );
+    let err = run_fails(&mut planar_probes_with(&scene, &png), 1);
     assert!(err.contains("cloud.label must not be blank"), "{err}");
     std::fs::remove_file(&scene).unwrap();
     assert!(
