@@ -295,7 +295,8 @@ impl LayerCell {
             Some(CellField::Linear { gradient, .. }) => *gradient,
             _ => DVec3::ZERO,
         };
-        let (first_level, last_level) = level_span(surfaces, lo, hi);
+        let levels = surfaces.levels_in(lo, hi);
+        let (first_level, last_level) = (levels.start, levels.end);
         Self {
             face_fields: [None; 4],
             first_level,
@@ -322,7 +323,8 @@ impl LayerCell {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
                 (a.min(x), b.max(x))
             });
-        let (first_level, last_level) = level_span(ctx.surfaces, lo, hi);
+        let levels = ctx.surfaces.levels_in(lo, hi);
+        let (first_level, last_level) = (levels.start, levels.end);
         polygons.clear();
         let mut face_fields = [None; 4];
         // Rounding of f = value + g·(x − origin) along rays from the eye, and each field's
@@ -460,17 +462,6 @@ impl LayerCell {
             n
         }
     }
-}
-
-/// The levels a cell whose vertex values span `[lo, hi]` can cross: `levels[first..last]`,
-/// those in `(lo, hi]` (a value equal to a level counts as above it, so a cell whose values
-/// are all at or above a level lies above it everywhere, whatever `f` rounds to inside).
-fn level_span(surfaces: &Surfaces, lo: f64, hi: f64) -> (usize, usize) {
-    let levels = surfaces.levels();
-    (
-        levels.partition_point(|&c| c <= lo),
-        levels.partition_point(|&c| c <= hi),
-    )
 }
 
 /// `a` normalized, else `b` normalized, else `c` (which is a unit vector).

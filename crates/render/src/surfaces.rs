@@ -342,8 +342,16 @@ impl Surfaces {
     #[must_use]
     #[inline]
     pub fn has_level_in(&self, lo: f64, hi: f64) -> bool {
-        let k = self.levels.partition_point(|&c| c <= lo);
-        k < self.levels.len() && self.levels[k] <= hi
+        !self.levels_in(lo, hi).is_empty()
+    }
+
+    /// The indices of the levels (and contours) a cell with vertex values in `[lo, hi]` can
+    /// cross: those with `lo < c ≤ hi` (see [`Surfaces::has_level_in`]). A cell whose values
+    /// are all at or above a level lies above it everywhere, whatever `f` rounds to inside.
+    #[must_use]
+    #[inline]
+    pub fn levels_in(&self, lo: f64, hi: f64) -> std::ops::Range<usize> {
+        self.levels.partition_point(|&c| c <= lo)..self.levels.partition_point(|&c| c <= hi)
     }
 
     /// Whether there is anything besides the cloud.
