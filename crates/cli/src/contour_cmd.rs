@@ -17,7 +17,6 @@ pub use crate::input::GradientArg;
 
 use crate::dataset;
 use crate::input::InputArgs;
-use crate::progress::Progress;
 
 /// What to do with vertices whose value equals an isovalue exactly.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
@@ -98,18 +97,7 @@ pub fn run(args: &ContourArgs) -> anyhow::Result<()> {
     let t_load = Instant::now();
     let input = dataset::read(&args.input)?;
     let load_time = t_load.elapsed();
-    let n = match &input.data {
-        tetcloud_io::Dataset::Points(cloud) => cloud.points.len(),
-        _ => 0,
-    };
-    let bar = Progress::new(n as u64, "tetrahedralizing");
-    let prepared = dataset::prepare_with(
-        input,
-        &args.input.path,
-        &mut |done, _| bar.set(done as u64),
-        true,
-    )?;
-    bar.finish();
+    let prepared = dataset::prepare_with_bar(input, &args.input.path, true)?;
     let mesh = prepared.tet_mesh()?;
     let mesh: &TetMesh = &mesh;
     let values = &prepared.values;

@@ -34,6 +34,7 @@ use tetcloud_order::{lattice_order, Mpvo, PowerSort, SortDirection, View};
 use tetcloud_render::{Camera, ConvexCells, Projection};
 
 use crate::input::InputArgs;
+use crate::progress::Progress;
 
 /// A file as read: its detected format and content.
 #[derive(Debug)]
@@ -464,6 +465,28 @@ pub fn prepare(
     progress: &mut dyn FnMut(usize, usize),
 ) -> anyhow::Result<Prepared> {
     prepare_with(input, path, progress, true)
+}
+
+/// [`prepare_with`] with a progress bar over a point cloud's tetrahedralization (shown for
+/// large clouds on a terminal, see [`Progress`]).
+///
+/// # Errors
+///
+/// As [`prepare`].
+pub fn prepare_with_bar(input: Input, path: &Path, keep_values: bool) -> anyhow::Result<Prepared> {
+    let n = match &input.data {
+        Dataset::Points(cloud) => cloud.points.len(),
+        _ => 0,
+    };
+    let bar = Progress::new(n as u64, "tetrahedralizing");
+    let prepared = prepare_with(
+        input,
+        path,
+        &mut |done, _| bar.set(done as u64),
+        keep_values,
+    );
+    bar.finish();
+    prepared
 }
 
 /// [`prepare`], dropping a point cloud's values before its tetrahedralization when

@@ -22,7 +22,6 @@ use tetcloud_io::Dataset;
 
 use crate::dataset::{self, Cells};
 use crate::input::{GradientArg, InputArgs};
-use crate::progress::Progress;
 
 /// Arguments of `tetcloud mesh`.
 #[derive(Args, Debug)]
@@ -89,19 +88,8 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
              (legacy .vtk output holds tetrahedra only)"
         );
     }
-    let n = match &input.data {
-        Dataset::Points(cloud) => cloud.points.len(),
-        _ => 0,
-    };
-    let bar = Progress::new(n as u64, "tetrahedralizing");
     // Without an output the values are not needed: do not hold them through the triangulation.
-    let prepared = dataset::prepare_with(
-        input,
-        &args.input.path,
-        &mut |done, _| bar.set(done as u64),
-        args.output.is_some(),
-    )?;
-    bar.finish();
+    let prepared = dataset::prepare_with_bar(input, &args.input.path, args.output.is_some())?;
     let mut validate_time = None;
     match &prepared.cells {
         Cells::Delaunay(mesh) => {
