@@ -97,7 +97,7 @@ pub fn run(args: &ContourArgs) -> anyhow::Result<()> {
     let t_load = Instant::now();
     let input = dataset::read(&args.input)?;
     let load_time = t_load.elapsed();
-    let prepared = dataset::prepare_with_bar(input, &args.input.path, true)?;
+    let prepared = dataset::prepare(input, &args.input.path, true)?;
     let mesh = prepared.tet_mesh()?;
     let mesh: &TetMesh = &mesh;
     let values = &prepared.values;

@@ -452,34 +452,23 @@ fn lattice_of(c: &CellMesh) -> anyhow::Result<&LatticeCells> {
         .context("internal error: lattice cells without their lattice")
 }
 
-/// Builds the cells of `input` (see the module docs); `progress(done, total)` follows the
-/// Delaunay insertion.
+/// Builds the cells of `input` (see the module docs), with a progress bar over a point
+/// cloud's Delaunay insertion (shown for large clouds on a terminal, see [`Progress`]). With
+/// `keep_values` false a point cloud's values are dropped before the tetrahedralization
+/// (`tetcloud mesh` without `-o`: the values are not needed, and the triangulation's peak
+/// memory is what it measures); `values` is then empty.
 ///
 /// # Errors
 ///
 /// When the points cannot be tetrahedralized (too few, coplanar, …), a lattice or mesh is
 /// empty, or its cells name points that do not exist.
-pub fn prepare(
-    input: Input,
-    path: &Path,
-    progress: &mut dyn FnMut(usize, usize),
-) -> anyhow::Result<Prepared> {
-    prepare_with(input, path, progress, true)
-}
-
-/// [`prepare_with`] with a progress bar over a point cloud's tetrahedralization (shown for
-/// large clouds on a terminal, see [`Progress`]).
-///
-/// # Errors
-///
-/// As [`prepare`].
-pub fn prepare_with_bar(input: Input, path: &Path, keep_values: bool) -> anyhow::Result<Prepared> {
+pub fn prepare(input: Input, path: &Path, keep_values: bool) -> anyhow::Result<Prepared> {
     let n = match &input.data {
         Dataset::Points(cloud) => cloud.points.len(),
         _ => 0,
     };
     let bar = Progress::new(n as u64, "tetrahedralizing");
-    let prepared = prepare_with(
+    let prepared = build(
         input,
         path,
         &mut |done, _| bar.set(done as u64),
@@ -489,14 +478,8 @@ pub fn prepare_with_bar(input: Input, path: &Path, keep_values: bool) -> anyhow:
     prepared
 }
 
-/// [`prepare`], dropping a point cloud's values before its tetrahedralization when
-/// `keep_values` is false (`tetcloud mesh` without `-o`: the values are not needed, and the
-/// triangulation's peak memory is what it measures); `values` is then empty.
-///
-/// # Errors
-///
-/// As [`prepare`].
-pub fn prepare_with(
+/// [`prepare`]'s work; `progress(done, total)` follows the Delaunay insertion.
+fn build(
     input: Input,
     path: &Path,
     progress: &mut dyn FnMut(usize, usize),

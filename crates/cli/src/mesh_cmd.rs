@@ -89,7 +89,7 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
         );
     }
     // Without an output the values are not needed: do not hold them through the triangulation.
-    let prepared = dataset::prepare_with_bar(input, &args.input.path, args.output.is_some())?;
+    let prepared = dataset::prepare(input, &args.input.path, args.output.is_some())?;
     let mut validate_time = None;
     match &prepared.cells {
         Cells::Delaunay(mesh) => {

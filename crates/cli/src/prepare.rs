@@ -188,7 +188,7 @@ pub fn finish(read: Read, path: &Path) -> anyhow::Result<Prepared> {
         Dataset::Points(c) => c.merged_duplicates,
         _ => 0,
     };
-    let mut data = dataset::prepare(input, path, &mut |_, _| {})?;
+    let mut data = dataset::prepare(input, path, true)?;
     let tet_s = data.mesh_time.as_secs_f64();
     let dtfe =
         matches!(data.cells, Cells::Delaunay(_)) && (dtfe_asked || data.value_name.is_empty());

@@ -72,7 +72,7 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
         None => bail!("no query points: give --at X,Y,Z (repeatable) or --points Q.csv"),
     };
     let input = crate::dataset::read(&args.input)?;
-    let prepared = crate::dataset::prepare(input, &args.input.path, &mut |_, _| {})?;
+    let prepared = crate::dataset::prepare(input, &args.input.path, true)?;
     let mesh = prepared.tet_mesh()?;
     let values = &prepared.values;
     let mut probe = Probe::new(&mesh, values).context("cannot probe the mesh")?;
